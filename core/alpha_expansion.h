@@ -1,0 +1,132 @@
+// Segmentation by alpha-expansion with label costs (Sec 5, Eq. 5-8; Boykov et
+// al. 2001, Delong et al. 2012) on a Boykov-Kolmogorov max-flow.
+//
+// Energy (Eq. 5):  E = sum_f D_f(l_f) + sum_edges V_fg(l_f, l_g) + lambda * #labels used.
+//  * D_f(l) = 0 if f in L_l, else "infinite" (Eq. 6). Faces only ever take labels
+//    whose set contains them, so D is enforced structurally. A face marked
+//    no-deform may only take l where it is not kFlipped (Sec 5.3). A face with a
+//    mesh-boundary edge may not take l where it is no-seam (its boundary edge
+//    would be part of the segment boundary, which (C2) needs clear).
+//  * V_fg(a, b) = 0 if a == b; "infinite" if f is no-seam in L_a or g is
+//    no-seam in L_b (flipped or occluded, Eq. 7), if f or g is user no-seam, or
+//    with the shell constraint if Eq. 4 fails (d_b . t_f < 0 or d_a . t_g < 0);
+//    otherwise the edge length.
+//  "Infinite" is tracked exactly as a count of hard violations (Energy::hard),
+//  and inside each graph cut as a finite constant K larger than any possible
+//  change of the finite part, so that every expansion stays submodular.
+#pragma once
+
+#include "core/constraints.h"
+#include "core/face_sets.h"
+#include "core/mesh.h"
+#include "core/mesh_topology.h"
+#include "core/progress.h"
+
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+namespace parting {
+
+/// The labeling problem. Holds references: the mesh, topology and sets must
+/// outlive any solver built on it.
+struct SegmentationProblem {
+  const TriMesh* mesh = nullptr;              ///< unit-cube mesh
+  const MeshTopology* topology = nullptr;
+  const std::vector<CandidateSet>* sets = nullptr;  ///< the labels
+  UserConstraints constraints;                ///< may be empty
+  double lambda = 1000.0;                     ///< Eq. 5: cost per used label
+  bool shell = true;                          ///< enforce (C3) via Eq. 4
+};
+
+/// Energy split into the count of violated hard terms and the finite rest.
+struct Energy {
+  int64_t hard = 0;        ///< number of "infinite" terms present (0 for a valid labeling)
+  double seam = 0.0;       ///< total seam length (sum of finite pairwise terms)
+  double labelCost = 0.0;  ///< lambda * number of labels in use
+  double finite() const { return seam + labelCost; }
+  /// Lexicographic: fewer hard violations first, then lower finite energy.
+  bool operator<(const Energy& o) const { return hard != o.hard ? hard < o.hard : finite() < o.finite(); }
+};
+
+struct AlphaExpansionOptions {
+  int maxCycles = 50;          ///< upper bound on full passes over the labels
+  bool skipHopeless = true;    ///< skip expansions whose gain bound cannot beat zero
+};
+
+/// Outcome of one `step()` (one alpha-expansion).
+struct ExpansionStep {
+  int label = -1;             ///< the alpha that was tried
+  bool skipped = false;       ///< proven unable to lower the energy, not solved
+  bool improved = false;      ///< the labeling changed and the energy fell
+  int changedFaces = 0;
+  bool cycleDone = false;     ///< this step ended a pass over all labels
+  bool converged = false;     ///< a full pass changed nothing: local minimum
+};
+
+/// Work counters, for benchmarks and progress.
+struct ExpansionStats {
+  int64_t expansionsRun = 0, expansionsSkipped = 0, cycles = 0;
+  int64_t graphNodes = 0, graphEdges = 0;
+};
+
+/// Stateful solver: prepares reusable buffers once, then runs expansions one
+/// at a time so that the editor's worker can publish after every step and
+/// continue after an edit without restarting.
+class AlphaExpansionSolver {
+ public:
+  AlphaExpansionSolver(const SegmentationProblem& problem, const AlphaExpansionOptions& options = {});
+  ~AlphaExpansionSolver();
+  AlphaExpansionSolver(const AlphaExpansionSolver&) = delete;
+  AlphaExpansionSolver& operator=(const AlphaExpansionSolver&) = delete;
+
+  /// Random initial labeling and random label order from `seed`.
+  void initializeRandom(uint64_t seed);
+  /// Starts from the given labeling (labels must contain their faces) and a label order from `seed`.
+  void setLabeling(const std::vector<int>& labels, uint64_t seed);
+  /// One expansion on the next label of the current order.
+  ExpansionStep step();
+  /// Runs steps until converged or maxCycles; throws Cancelled if progress is cancelled.
+  void run(const Progress& progress = {});
+
+  /// Incremental edits (Sec 5.3): the energy changes, the labeling is kept and
+  /// later steps continue from it. Marks every label for re-examination.
+  void setConstraints(const UserConstraints& constraints);
+  void setLambda(double lambda);
+
+  const std::vector<int>& labels() const;
+  Energy energy() const;
+  const ExpansionStats& stats() const;
+  const SegmentationProblem& problem() const;
+
+  /// Faces touching a hard violation in the current labeling (empty when valid).
+  std::vector<int> violatingFaces() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+/// Evaluates Eq. 5 for a labeling from scratch (reference for tests and checks).
+Energy evaluateEnergy(const SegmentationProblem& problem, const std::vector<int>& labels);
+
+struct SegmentOptions {
+  AlphaExpansionOptions expansion;
+  int restarts = 1;      ///< independent runs with random label orders; the lowest energy wins (Sec 5.2)
+  uint64_t seed = 1;     ///< restart r uses its own stream derived from (seed, r)
+  int threads = 0;       ///< restarts run in parallel; 0 = all cores
+};
+
+struct SegmentResult {
+  std::vector<int> labels;   ///< per face: index into the candidate sets
+  Energy energy;
+  int bestRestart = 0;
+  ExpansionStats stats;      ///< of the best restart
+};
+
+/// Runs `restarts` solvers (in parallel) and keeps the best by (energy, restart
+/// index), so the result does not depend on scheduling.
+SegmentResult segment(const SegmentationProblem& problem, const SegmentOptions& options = {},
+                      const Progress& progress = {});
+
+}  // namespace parting

@@ -1,0 +1,71 @@
+#include "core/mesh.h"
+
+#include <Eigen/Geometry>
+
+#include <algorithm>
+
+namespace parting {
+
+Vec3 faceAreaVector(const TriMesh& mesh, int f) {
+  const Face& t = mesh.F[f];
+  const Vec3& a = mesh.V[t[0]];
+  return (mesh.V[t[1]] - a).cross(mesh.V[t[2]] - a);
+}
+
+Vec3 faceNormal(const TriMesh& mesh, int f) {
+  const Vec3 n = faceAreaVector(mesh, f);
+  const double len = n.norm();
+  return len > 0.0 ? Vec3(n / len) : Vec3::Zero();
+}
+
+double faceArea(const TriMesh& mesh, int f) { return 0.5 * faceAreaVector(mesh, f).norm(); }
+
+std::vector<Vec3> faceNormals(const TriMesh& mesh) {
+  std::vector<Vec3> normals(mesh.F.size());
+  for (int f = 0; f < mesh.numFaces(); ++f) normals[f] = faceNormal(mesh, f);
+  return normals;
+}
+
+std::vector<double> faceAreas(const TriMesh& mesh) {
+  std::vector<double> areas(mesh.F.size());
+  for (int f = 0; f < mesh.numFaces(); ++f) areas[f] = faceArea(mesh, f);
+  return areas;
+}
+
+std::array<Vec3, 2> boundingBox(const TriMesh& mesh) {
+  if (mesh.V.empty()) return {Vec3::Zero(), Vec3::Zero()};
+  Vec3 lo = mesh.V[0], hi = mesh.V[0];
+  for (const Vec3& p : mesh.V) {
+    lo = lo.cwiseMin(p);
+    hi = hi.cwiseMax(p);
+  }
+  return {lo, hi};
+}
+
+double boundingBoxDiagonal(const TriMesh& mesh) {
+  const auto box = boundingBox(mesh);
+  return (box[1] - box[0]).norm();
+}
+
+double signedVolume(const TriMesh& mesh) {
+  double six_v = 0.0;
+  for (const Face& t : mesh.F) six_v += mesh.V[t[0]].dot(mesh.V[t[1]].cross(mesh.V[t[2]]));
+  return six_v / 6.0;
+}
+
+UnitTransform unitCubeTransform(const TriMesh& mesh) {
+  const auto box = boundingBox(mesh);
+  const double side = (box[1] - box[0]).maxCoeff();
+  UnitTransform t;
+  t.offset = box[0];
+  t.scale = side > 0.0 ? 1.0 / side : 1.0;
+  return t;
+}
+
+TriMesh transformed(const TriMesh& mesh, const UnitTransform& t, bool inverse) {
+  TriMesh out = mesh;
+  for (Vec3& p : out.V) p = inverse ? t.toInput(p) : t.toUnit(p);
+  return out;
+}
+
+}  // namespace parting

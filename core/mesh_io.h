@@ -1,0 +1,50 @@
+// Reading and writing meshes. Formats: OBJ, OFF, PLY, STL (ASCII and binary)
+// through OpenMesh's readers, glTF 2.0 (.gltf/.glb) through tinygltf.
+// Polygons are fan-triangulated in input order, so "input face i" below
+// always means the i-th triangle after fan triangulation.
+#pragma once
+
+#include "core/mesh.h"
+
+#include <string>
+#include <vector>
+
+namespace parting {
+
+struct LoadOptions {
+  bool fixOrientation = true;    ///< reorient inconsistently oriented faces (and inward closed meshes) and warn
+  bool dropDegenerate = true;    ///< drop faces with repeated indices or zero area, and warn
+};
+
+/// A validated mesh ready for processing, with its relation to the file.
+struct LoadedMesh {
+  TriMesh mesh;                    ///< triangles with outward, consistent orientation
+  std::string path;
+  int inputTriangles = 0;          ///< triangle count of the file after fan triangulation
+  std::vector<int> inputToFace;    ///< #inputTriangles: index into mesh.F, or -1 if dropped
+  std::vector<char> flipped;       ///< #mesh.F: 1 where the face was reoriented relative to the file
+  int components = 0;              ///< edge-connected components (each is processed; parts never span two)
+  int boundaryEdges = 0;           ///< edges with one face (an open mesh is allowed)
+  std::vector<std::string> warnings;  ///< one line each: what was fixed or dropped, and where
+};
+
+/// Loads and validates a mesh. Throws InputError("path: problem") for a missing
+/// or unreadable file, unknown extension, garbage content, an empty mesh,
+/// NaN/inf coordinates, out-of-range indices, non-manifold edges or vertices
+/// (with their count and the first positions), or an orientation that cannot
+/// be made consistent (non-orientable). Never returns a half-valid mesh.
+LoadedMesh loadMesh(const std::string& path, const LoadOptions& options = {});
+
+/// Reads a file into a raw triangle soup without validation (fan triangulated,
+/// input order). Used by the checker to read part files. Throws InputError.
+TriMesh readTriangles(const std::string& path);
+
+/// Writes OBJ with full double precision ("%.17g"), so a reader gets the exact
+/// coordinates back. Writes to `path + ".tmp"` and renames when complete.
+void writeObj(const std::string& path, const TriMesh& mesh);
+/// Writes binary STL (float32, as the format requires), atomically as above.
+void writeStl(const std::string& path, const TriMesh& mesh);
+/// Writes `text` to `path` atomically (temporary name, then rename).
+void writeTextFile(const std::string& path, const std::string& text);
+
+}  // namespace parting

@@ -1,0 +1,30 @@
+# GoogleTest suite. Every tests/test_*.cpp is its own executable (parallel
+# builds, small relinks); tests/slow/*.cpp get the ctest label "slow" and are
+# left out of the default run (`ctest -LE slow`).
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+add_library(parting_test_support STATIC support.cpp)
+target_link_libraries(parting_test_support PUBLIC parting_core GTest::gtest)
+target_compile_definitions(parting_test_support PUBLIC
+  PARTING_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  PARTING_BINARY_DIR="${PROJECT_BINARY_DIR}"
+  PARTING_EXECUTABLE="$<TARGET_FILE:parting>")
+
+function(parting_add_test_dir pattern label)
+  file(GLOB test_sources CONFIGURE_DEPENDS ${pattern})
+  foreach(src ${test_sources})
+    get_filename_component(name ${src} NAME_WE)
+    add_executable(${name} ${src})
+    target_link_libraries(${name} PRIVATE parting_test_support GTest::gtest_main)
+    add_dependencies(${name} parting)
+    if(label)
+      gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${label} TIMEOUT 1800)
+    else()
+      gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+    endif()
+  endforeach()
+endfunction()
+
+parting_add_test_dir(${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp "")
+parting_add_test_dir(${CMAKE_CURRENT_SOURCE_DIR}/slow/*.cpp slow)

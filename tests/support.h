@@ -1,0 +1,36 @@
+// Shared helpers for the test suite: generated meshes with known answers and
+// access to the real meshes in ../shared/meshes and Debian's libcgal-demo data.
+#pragma once
+
+#include "core/mesh.h"
+
+#include <optional>
+#include <string>
+
+namespace parting::test {
+
+/// Path of ../shared/meshes/<name> beside the source tree, if present.
+std::optional<std::string> sharedMesh(const std::string& name);
+/// Path of data/meshes/<name> from libcgal-demo's data.tar.gz, extracted on
+/// first use into the build tree; nullopt if the package is not installed.
+std::optional<std::string> cgalDemoMesh(const std::string& name);
+/// A fresh empty directory under the build tree for one test's files.
+std::string scratchDir(const std::string& testName);
+/// Path of the built `parting` executable.
+std::string partingExecutable();
+/// Runs a shell command, returns its exit status; stdout+stderr go to *output if given.
+int runCommand(const std::string& command, std::string* output = nullptr);
+
+/// UV sphere of radius r centred at the origin (outward normals, closed).
+TriMesh makeSphere(int rings = 16, int segments = 32, double r = 1.0);
+/// Upper hemisphere (z >= 0) of a UV sphere, open at the equator.
+TriMesh makeHemisphere(int rings = 8, int segments = 32, double r = 1.0);
+/// Fig. 2's overlapping ramp: a helicoidal strip, facing +z everywhere,
+/// that turns `turns` times around the z axis (overlaps itself when > 1).
+TriMesh makeSpiralRamp(double turns = 1.5, int steps = 96, int across = 4);
+/// Axis-aligned box [0,sx]x[0,sy]x[0,sz], two triangles per side (closed).
+TriMesh makeBox(double sx, double sy, double sz, int subdivisions = 1);
+/// Writes `mesh` as OBJ to `path` (test fixtures).
+void writeMeshFile(const std::string& path, const TriMesh& mesh);
+
+}  // namespace parting::test
