@@ -37,9 +37,10 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(MAXFLOW REQUIRED IMPORTED_TARGET maxflow)
 
 add_subdirectory(core)
+add_subdirectory(bench)
 if(PARTING_BUILD_EDITOR)
-  #add_subdirectory(render)
-  #add_subdirectory(ui)
+  add_subdirectory(render)
+  add_subdirectory(ui)
 endif()
 add_subdirectory(app)
 

@@ -1,2 +1,150 @@
+// parting: the command line and the editor's entry point.
+//   parting                      editor on the built-in model (headless job without a display)
+//   parting segment MESH -o OUT  the whole method, see README "Command line"
+//   parting check MESH OUT       independent verification of an output directory
+//   parting bench ...            per-stage benchmark against reference implementations
+//   parting edit / screenshot    the editor and its headless renderer
+#include "app/commands.h"
+
+#include <CLI/CLI.hpp>
+
 #include <cstdio>
-int main() { std::puts("parting"); return 0; }
+#include <cstdlib>
+#include <sstream>
+
+using namespace parting;
+using namespace parting::app;
+
+namespace {
+
+// "X,Y,Z" -> Vec3; CLI11 hands us the raw text so that the message can name the option.
+std::optional<Vec3> parseTriple(const std::string& text) {
+  std::stringstream ss(text);
+  Vec3 v;
+  char c1 = 0, c2 = 0;
+  if (!(ss >> v.x() >> c1 >> v.y() >> c2 >> v.z()) || c1 != ',' || c2 != ',') return std::nullopt;
+  std::string rest;
+  if (ss >> rest) return std::nullopt;
+  return v;
+}
+
+void addPipelineOptions(CLI::App* cmd, PipelineOptions& o, std::string& buildVolume, bool& noShell,
+                        bool& noDeform) {
+  cmd->add_option("--gamma", o.gamma, "max projected area of absorbed regions, unit-cube units (Sec 4.1)")
+      ->capture_default_str();
+  cmd->add_option("--lambda", o.lambda, "cost per part direction used (Eq. 5)")->capture_default_str();
+  cmd->add_option("--directions", o.directions, "uniformly sampled directions (Sec 4)")->capture_default_str();
+  cmd->add_option("--restarts", o.restarts, "alpha-expansion runs with random label orders (Sec 5.2)")
+      ->capture_default_str();
+  cmd->add_option("--seed", o.seed, "random seed (same seed, input and threads -> same labels)")->capture_default_str();
+  cmd->add_option("--threads", o.threads, "worker threads, 0 = all cores")->capture_default_str();
+  cmd->add_flag("--shell", o.shell, "enforce the shell constraint C3 (default)");
+  cmd->add_flag("--no-shell", noShell, "do not enforce the shell constraint C3");
+  cmd->add_option("--build-volume", buildVolume, "cuboid X,Y,Z in model units (C4)");
+  cmd->add_option("--arap-iterations", o.arapIterations, "ARAP iterations (Sec 6)")->capture_default_str();
+  cmd->add_flag("--no-deform", noDeform, "skip ARAP; remesh violations directly (Sec 6.4)");
+  cmd->add_flag("--no-refine", [&o](int64_t) { o.refineDirections = false; }, "no adaptive direction refinement");
+}
+
+int finishPipelineOptions(PipelineOptions& o, const std::string& buildVolume, bool noShell, bool noDeform) {
+  if (noShell) o.shell = false;
+  if (noDeform) o.deform = false;
+  if (!buildVolume.empty()) {
+    o.buildVolume = parseTriple(buildVolume);
+    if (!o.buildVolume) {
+      std::fprintf(stderr, "parting: --build-volume expects X,Y,Z (three numbers), got '%s'\n", buildVolume.c_str());
+      return kExitBadInput;
+    }
+  }
+  return kExitOk;
+}
+
+bool hasDisplay() {
+  const char* x = std::getenv("DISPLAY");
+  const char* w = std::getenv("WAYLAND_DISPLAY");
+  return (x && *x) || (w && *w);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"parting: split free-form shapes into height-field parts for molding and milling"};
+  app.require_subcommand(0, 1);
+
+  SegmentArgs seg;
+  std::string buildVolume;
+  bool noShell = false, noDeform = false;
+  CLI::App* segment = app.add_subcommand("segment", "segment a mesh into height-field parts and write OUT");
+  segment->add_option("input", seg.input, "mesh file (OBJ, OFF, PLY, STL, glTF/GLB); omit for the built-in model");
+  segment->add_option("-o,--output", seg.outDir, "output directory")->capture_default_str();
+  segment->add_option("--constraints", seg.constraintsPath, "no-seam / no-deformation masks (JSON, see README)");
+  segment->add_option("--dump-mrf", seg.dumpMrfPath, "also write the segmentation problem (text format, see README)");
+  segment->add_flag("-q,--quiet", seg.quiet, "no progress output");
+  addPipelineOptions(segment, seg.options, buildVolume, noShell, noDeform);
+
+  CheckArgs chk;
+  CLI::App* check = app.add_subcommand("check", "verify an output directory against its input");
+  check->add_option("input", chk.input, "the mesh that was segmented")->required();
+  check->add_option("out", chk.outDir, "the output directory")->required();
+  check->add_flag("--json", chk.json, "print the report as JSON");
+
+  BenchArgs bench;
+  std::string benchVolume;
+  bool benchNoShell = false, benchNoDeform = false, benchNoRefAlpha = false;
+  CLI::App* benchCmd = app.add_subcommand("bench", "per-stage benchmark against reference implementations");
+  benchCmd->add_option("input", bench.input, "mesh file; omit for the built-in model");
+  benchCmd->add_option("--faces", bench.faces, "subdivide (1-to-4 midpoint) to at least this many faces");
+  benchCmd->add_option("--repeats", bench.repeats, "runs per stage (median reported)")->capture_default_str();
+  benchCmd->add_option("--reference-sets", bench.referenceSets, "sets the occlusion reference runs on")
+      ->capture_default_str();
+  benchCmd->add_flag("--no-reference-alpha", benchNoRefAlpha, "skip the (slow) full-cycle alpha-expansion reference");
+  benchCmd->add_option("--mrf", bench.mrfPath, "solve a problem written by segment --dump-mrf");
+  benchCmd->add_option("-o,--output", bench.outDir, "directory for the whole-segment run");
+  addPipelineOptions(benchCmd, bench.options, benchVolume, benchNoShell, benchNoDeform);
+
+  std::string defaultOut = "parting-default-out";
+  bool defaultQuiet = false;
+  CLI::App* demo = app.add_subcommand("demo", "segment the built-in default model (the headless main job)");
+  demo->add_option("-o,--output", defaultOut, "output directory")->capture_default_str();
+  demo->add_flag("-q,--quiet", defaultQuiet, "no progress output");
+
+  std::string modelOut;
+  CLI::App* model = app.add_subcommand("default-model", "write the built-in default model to a file");
+  model->add_option("output", modelOut, "OBJ file to write")->required();
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    // One line, like every other error; the usage is one --help away.
+    std::fprintf(stderr, "parting: %s (see parting --help)\n", e.what());
+    return kExitBadInput;
+  }
+
+  if (*segment) {
+    if (const int rc = finishPipelineOptions(seg.options, buildVolume, noShell, noDeform)) return rc;
+    return runSegment(seg);
+  }
+  if (*check) return runCheck(chk);
+  if (*benchCmd) {
+    if (const int rc = finishPipelineOptions(bench.options, benchVolume, benchNoShell, benchNoDeform)) return rc;
+    bench.referenceAlpha = !benchNoRefAlpha;
+    if (bench.repeats < 1 || bench.repeats > 100 || bench.faces < 0 || bench.faces > 50000000 || bench.referenceSets < 0) {
+      std::fprintf(stderr, "parting: bench: --repeats must be in [1, 100], --faces and --reference-sets non-negative\n");
+      return kExitBadInput;
+    }
+    return runBench(bench);
+  }
+  if (*demo) return runDefaultJob(defaultOut, defaultQuiet);
+  if (*model) return runWriteDefaultModel(modelOut);
+
+  // No subcommand: the editor where there is a display, the headless job elsewhere.
+  if (!hasDisplay()) {
+    std::fprintf(stderr, "parting: no display found; running the headless job on the built-in model instead\n");
+    return runDefaultJob(defaultOut, false);
+  }
+  return runEditorOnDefaultModel();
+}

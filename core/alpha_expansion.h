@@ -67,8 +67,28 @@ struct ExpansionStep {
 /// Work counters, for benchmarks and progress.
 struct ExpansionStats {
   int64_t expansionsRun = 0, expansionsSkipped = 0, cycles = 0;
-  int64_t graphNodes = 0, graphEdges = 0;
+  int64_t graphNodes = 0, graphEdges = 0;  ///< summed over the expansions run (aux nodes/edges included)
+  int64_t skippedUnchanged = 0;  ///< of expansionsSkipped: nothing near L_alpha changed since alpha last failed
+  int64_t skippedBound = 0;      ///< of expansionsSkipped: the gain bound was <= 0
+  int64_t improvements = 0;      ///< expansions that were accepted
 };
+
+/// One interior edge of the face graph with what Eq. 4 and Eq. 7 need. For the
+/// edge as it runs in face f (edge k of f: F[f][k] -> F[f][(k+1)%3]),
+/// tf = normalize(n_f x (v_k - v_k+1)) (Eq. 2): in f's plane, orthogonal to the
+/// edge, pointing away from f; likewise tg for g.
+struct SeamEdge {
+  int f = -1, g = -1;        ///< the two faces
+  double length = 0.0;       ///< |edge|: the finite seam cost of Eq. 7 (unit-cube units)
+  Vec3 tf = Vec3::Zero();    ///< Eq. 2 tangent of the edge in f (zero for a degenerate f)
+  Vec3 tg = Vec3::Zero();    ///< Eq. 2 tangent of the edge in g
+};
+
+/// Interior edges in topology edge order (boundary edges never carry a seam cost).
+std::vector<SeamEdge> seamEdges(const TriMesh& mesh, const MeshTopology& topology);
+
+struct MrfProblem;     // core/mrf_io.h: the same labeling problem without a mesh, as read from a file
+struct LabelingModel;  // core/mrf_io.h: the compact form the solver works on
 
 /// Stateful solver: prepares reusable buffers once, then runs expansions one
 /// at a time so that the editor's worker can publish after every step and
@@ -76,11 +96,28 @@ struct ExpansionStats {
 class AlphaExpansionSolver {
  public:
   AlphaExpansionSolver(const SegmentationProblem& problem, const AlphaExpansionOptions& options = {});
+  /// Solver on a read MRF dump (core/mrf_io.h); `problem()` then has no mesh,
+  /// topology or sets. The MrfProblem must outlive the solver.
+  explicit AlphaExpansionSolver(const MrfProblem& problem, const AlphaExpansionOptions& options = {});
+
+  /// The problem in the solver's compact form (per label: direction, cost, faces
+  /// and flags; per interior edge: faces, length, tangents), prepared once and
+  /// shared read-only by several solvers, e.g. the restarts of `segment()`.
+  using Model = LabelingModel;
+  static std::shared_ptr<const Model> prepare(const SegmentationProblem& problem);
+  static std::shared_ptr<const Model> prepare(const MrfProblem& problem);
+  /// Solver on a prepared model; constraints, lambda and shell start as the model's problem had them.
+  AlphaExpansionSolver(std::shared_ptr<const Model> model, const AlphaExpansionOptions& options = {});
   ~AlphaExpansionSolver();
   AlphaExpansionSolver(const AlphaExpansionSolver&) = delete;
   AlphaExpansionSolver& operator=(const AlphaExpansionSolver&) = delete;
 
-  /// Random initial labeling and random label order from `seed`.
+  /// Random label order from `seed`; initial labeling: every face takes the first
+  /// label in that order that contains it and is allowed for it. Unlike the
+  /// paper's per-face random assignment (Sec 5.2) this starts from a few large
+  /// coherent regions with few seams, so the first passes are not spent undoing
+  /// noise; the label order, which the paper finds decisive, stays random.
+  /// Throws InputError naming the face if a face has no allowed label at all.
   void initializeRandom(uint64_t seed);
   /// Starts from the given labeling (labels must contain their faces) and a label order from `seed`.
   void setLabeling(const std::vector<int>& labels, uint64_t seed);
@@ -128,5 +165,9 @@ struct SegmentResult {
 /// index), so the result does not depend on scheduling.
 SegmentResult segment(const SegmentationProblem& problem, const SegmentOptions& options = {},
                       const Progress& progress = {});
+/// The same on a prepared model (its constraints, lambda and shell), e.g. to
+/// share one preparation between several calls.
+SegmentResult segment(const std::shared_ptr<const AlphaExpansionSolver::Model>& model,
+                      const SegmentOptions& options = {}, const Progress& progress = {});
 
 }  // namespace parting

@@ -4,6 +4,8 @@
 
 #include <stdexcept>
 #include <string>
+#include <utility>
+#include <vector>
 
 namespace parting {
 
@@ -20,6 +22,19 @@ class InputError : public std::runtime_error {
 class Cancelled : public std::runtime_error {
  public:
   Cancelled() : std::runtime_error("cancelled") {}
+};
+
+/// The constraints cannot all be met (Sec 5.3: infeasible user constraints, or
+/// hard terms of Eq. 6-7 left in the converged labeling). Carries the faces
+/// involved (prepared-mesh face ids) so callers can show where.
+class InfeasibleError : public std::runtime_error {
+ public:
+  InfeasibleError(const std::string& message, std::vector<int> faces)
+      : std::runtime_error(message), faces_(std::move(faces)) {}
+  const std::vector<int>& faces() const { return faces_; }
+
+ private:
+  std::vector<int> faces_;
 };
 
 }  // namespace parting

@@ -35,6 +35,34 @@ struct FaceSetOptions {
   bool deduplicate = true;      ///< drop sets identical to another set (keep the best-fitting direction)
 };
 
+/// (C1) for face f and direction d, decided exactly: true when the sign of
+/// d . ((b-a) x (c-a)) over the face's vertex coordinates (and d's), evaluated
+/// without round-off, is >= 0. A degenerate face faces every direction.
+bool satisfiesC1(const TriMesh& mesh, int f, const Vec3& d);
+
+/// The same exact decision, prepared once for testing many directions: a
+/// floating-point filter with a per-face error bound (Shewchuk-style) decides
+/// almost every face with one dot product; only near-tangent faces fall back
+/// to exact arithmetic. buildCandidateSets uses it for its front faces.
+class FrontFaceTest {
+ public:
+  explicit FrontFaceTest(const TriMesh& mesh);
+  /// satisfiesC1(mesh, f, d) for a direction with |d_i| <= 1.
+  bool operator()(int f, const Vec3& d) const {
+    const double s = d.dot(areaVector_[f]);
+    if (s > bound_[f]) return true;
+    if (s < -bound_[f]) return false;
+    return satisfiesC1(*mesh_, f, d);
+  }
+  /// (b-a) x (c-a) of face f as computed in double precision.
+  const Vec3& areaVector(int f) const { return areaVector_[f]; }
+
+ private:
+  const TriMesh* mesh_;
+  std::vector<Vec3> areaVector_;
+  std::vector<double> bound_;  // |computed d.A - exact d.A| is below this for every |d_i| <= 1
+};
+
 /// Candidate sets for the given directions, before occlusion marking (only
 /// kFlipped is set). `normals` and `areas` are the unit-cube mesh's per-face
 /// values. Directions are processed in parallel; the result does not depend on

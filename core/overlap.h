@@ -10,10 +10,15 @@
 #include "core/mesh.h"
 
 #include <array>
+#include <cstdint>
+#include <memory>
 #include <utility>
 #include <vector>
 
 namespace parting {
+
+/// Exact orientation of (a, b, c): +1 counter-clockwise, -1 clockwise, 0 collinear.
+int orientation2D(const Vec2& a, const Vec2& b, const Vec2& c);
 
 /// True when triangles (a0,a1,a2) and (b0,b1,b2) overlap with positive area.
 /// Either orientation is accepted for both triangles.
@@ -40,5 +45,98 @@ std::vector<int> trianglesOverlappingAny(const std::vector<Vec2>& points, const 
 /// segments form simple (non-self-intersecting) polylines/polygons.
 std::vector<std::pair<int, int>> findIntersectingSegments(const std::vector<Vec2>& points,
                                                           const std::vector<std::array<int, 2>>& segments);
+
+/// Reusable buffers of the grid broad phase, so that repeated queries (one per
+/// candidate set and thread, core/occlusion.h) allocate nothing once warm.
+/// One per thread: not safe to share between concurrent calls.
+class OverlapScratch {
+ public:
+  OverlapScratch();
+  ~OverlapScratch();
+  OverlapScratch(const OverlapScratch&) = delete;
+  OverlapScratch& operator=(const OverlapScratch&) = delete;
+  OverlapScratch(OverlapScratch&&) noexcept;
+  OverlapScratch& operator=(OverlapScratch&&) noexcept;
+
+  struct Impl;
+  Impl& impl() { return *impl_; }
+
+  int64_t exactTests = 0;  ///< statistics: exact pair tests run with this scratch so far
+
+
+ private:
+  std::unique_ptr<Impl> impl_;
+};
+
+/// As findOverlappingTriangles, single-threaded, into `pairs` (cleared first, sorted).
+void findOverlappingTriangles(const std::vector<Vec2>& points, const std::vector<Face>& tris,
+                              OverlapScratch& scratch, std::vector<std::pair<int, int>>& pairs);
+
+/// Marks both triangles of every positive-area overlapping pair (query[i], against[j]),
+/// and, when `withinAgainst`, of every overlapping pair inside `against`. `queryHit`
+/// and `againstHit` are resized to the list sizes and hold 1 for marked triangles.
+/// Single-threaded; both lists index into `points`.
+void markOverlappingTriangles(const std::vector<Vec2>& points, const std::vector<Face>& query,
+                              const std::vector<Face>& against, bool withinAgainst, OverlapScratch& scratch,
+                              std::vector<char>& queryHit, std::vector<char>& againstHit);
+
+/// As findIntersectingSegments, single-threaded, into `pairs` (cleared first, sorted).
+void findIntersectingSegments(const std::vector<Vec2>& points, const std::vector<std::array<int, 2>>& segments,
+                              OverlapScratch& scratch, std::vector<std::pair<int, int>>& pairs);
+
+/// Directed segments prepared for repeated exact queries against them; in
+/// core/occlusion.h: the projected boundary of a candidate set. Reusable:
+/// build() replaces the contents and keeps the buffers.
+class SegmentQuery {
+ public:
+  SegmentQuery();
+  ~SegmentQuery();
+  SegmentQuery(SegmentQuery&&) noexcept;
+  SegmentQuery& operator=(SegmentQuery&&) noexcept;
+
+  /// Bits of triangleContact().
+  enum Contact : uint8_t { kInterior = 1, kEdge0 = 2, kEdge1 = 4, kEdge2 = 8 };
+
+  /// Indexes `segments` (tail, head) into `points`; both are used by reference
+  /// until the next build.
+  void build(const std::vector<Vec2>& points, const std::vector<std::array<int, 2>>& segments);
+  /// Exact winding number around p of the segments read as a closed 1-chain
+  /// (e.g. the boundary of a surface patch). p must lie on no segment.
+  int windingNumber(const Vec2& p) const;
+  /// For triangle t (indices into the same points): kInterior when a segment
+  /// meets its open interior (never for a zero-area t), kEdge0 << k when a
+  /// segment meets edge (t[k], t[k+1]) other than in a shared endpoint.
+  uint8_t triangleContact(const Face& t) const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+/// Triangles prepared for repeated exact overlap queries (grid broad phase):
+/// in core/occlusion.h, the few faces of a set that need exact tests. Uses the
+/// index-sharing shortcuts (shared edge or vertex) of the other functions.
+/// Reusable: build() replaces the contents and keeps the buffers.
+class TriangleQuery {
+ public:
+  TriangleQuery();
+  ~TriangleQuery();
+  TriangleQuery(TriangleQuery&&) noexcept;
+  TriangleQuery& operator=(TriangleQuery&&) noexcept;
+
+  /// Indexes `tris` (into `points`; both used by reference until the next build).
+  void build(const std::vector<Vec2>& points, const std::vector<Face>& tris);
+  /// Appends to `out` every indexed triangle j that overlaps t with positive
+  /// area, skipping those with skip[j] != 0 when `skip` is given.
+  void overlapping(const Face& t, std::vector<int>& out, const std::vector<char>* skip = nullptr) const;
+  /// All overlapping pairs (i, j), i < j, among the indexed triangles, into `pairs` (cleared, sorted).
+  void pairsWithin(std::vector<std::pair<int, int>>& pairs) const;
+  /// Statistics: exact pair tests run since construction.
+  int64_t exactTests() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
 
 }  // namespace parting

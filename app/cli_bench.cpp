@@ -1,0 +1,288 @@
+// `parting bench`: per-stage wall/CPU time, peak memory and work counts on one
+// mesh, each heavy stage also run by a plain reference implementation in the
+// same process (bench/), with the ratio and an agreement check printed.
+#include "app/cli_progress.h"
+#include "app/commands.h"
+#include "bench/reference_alpha_expansion.h"
+#include "bench/reference_arap.h"
+#include "bench/reference_occlusion.h"
+#include "bench/subdivide.h"
+#include "core/arap_deform.h"
+#include "core/check.h"
+#include "core/default_model.h"
+#include "core/mrf_io.h"
+#include "core/occlusion.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <ctime>
+#include <fstream>
+#include <functional>
+#include <string>
+#include <vector>
+
+namespace parting::app {
+
+namespace {
+
+double wallNow() { return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count(); }
+double cpuNow() {
+  timespec ts{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+  return ts.tv_sec + 1e-9 * ts.tv_nsec;
+}
+
+/// Peak resident set (MiB) since the last reset (Linux: VmHWM, reset through clear_refs).
+double peakRssMiB() {
+  std::ifstream in("/proc/self/status");
+  std::string key;
+  while (in >> key) {
+    if (key == "VmHWM:") {
+      double kb = 0;
+      in >> kb;
+      return kb / 1024.0;
+    }
+    std::getline(in, key);
+  }
+  return 0.0;
+}
+void resetPeakRss() { std::ofstream("/proc/self/clear_refs") << "5"; }
+
+struct Row {
+  std::string stage;
+  double wall = 0, cpu = 0, peak = 0;
+  std::string work;
+  double reference = -1;  ///< reference wall time (same work), -1 if none
+  std::string agreement;
+};
+
+/// Runs `body` `repeats` times; the row gets the median wall time and its CPU time.
+template <typename F>
+Row measure(const std::string& stage, int repeats, F&& body) {
+  std::vector<std::pair<double, double>> runs;
+  resetPeakRss();
+  for (int r = 0; r < repeats; ++r) {
+    const double w0 = wallNow(), c0 = cpuNow();
+    body();
+    runs.emplace_back(wallNow() - w0, cpuNow() - c0);
+  }
+  std::sort(runs.begin(), runs.end());
+  Row row;
+  row.stage = stage;
+  row.wall = runs[runs.size() / 2].first;
+  row.cpu = runs[runs.size() / 2].second;
+  row.peak = peakRssMiB();
+  return row;
+}
+
+double timeOnce(const std::function<void()>& body) {
+  const double w0 = wallNow();
+  body();
+  return wallNow() - w0;
+}
+
+void printTable(const std::vector<Row>& rows) {
+  std::printf("\n%-26s %10s %10s %10s %12s %8s  %s\n", "stage", "wall s", "cpu s", "peak MiB", "reference s",
+              "ref/ours", "work / agreement");
+  for (const Row& r : rows) {
+    char ref[32] = "-", ratio[32] = "-";
+    if (r.reference >= 0) {
+      std::snprintf(ref, sizeof ref, "%.3f", r.reference);
+      std::snprintf(ratio, sizeof ratio, "%.1fx", r.reference / std::max(1e-9, r.wall));
+    }
+    std::printf("%-26s %10.3f %10.3f %10.0f %12s %8s  %s%s%s\n", r.stage.c_str(), r.wall, r.cpu, r.peak, ref, ratio,
+                r.work.c_str(), r.agreement.empty() ? "" : "; ", r.agreement.c_str());
+  }
+}
+
+}  // namespace
+
+int runBenchMrf(const BenchArgs& args) {
+  try {
+    MrfProblem problem;
+    std::vector<Row> rows;
+    rows.push_back(measure("read MRF", 1, [&] { problem = readMrf(args.mrfPath); }));
+    size_t entries = 0;
+    for (const CandidateSet& l : problem.labels) entries += l.faces.size();
+    rows.back().work = std::to_string(problem.numFaces) + " faces, " + std::to_string(problem.labels.size()) +
+                       " labels, " + std::to_string(entries) + " entries, " + std::to_string(problem.edges.size()) + " edges";
+    SegmentResult seg;
+    rows.push_back(measure("alpha-expansion (1 run)", args.repeats, [&] {
+      SegmentOptions sopt;
+      sopt.restarts = 1;
+      sopt.seed = args.options.seed;
+      sopt.threads = args.options.threads;
+      seg = segmentMrf(problem, sopt);
+    }));
+    rows.back().work = std::to_string(seg.stats.expansionsRun) + " expansions run, " +
+                       std::to_string(seg.stats.expansionsSkipped) + " skipped, " + std::to_string(seg.stats.cycles) +
+                       " cycles, E = " + std::to_string(seg.energy.finite()) + " (hard " + std::to_string(seg.energy.hard) + ")";
+    printTable(rows);
+    return seg.energy.hard == 0 ? kExitOk : kExitFailure;
+  } catch (const InputError& e) {
+    std::fprintf(stderr, "parting: %s\n", e.what());
+    return kExitBadInput;
+  }
+}
+
+int runBench(const BenchArgs& args) {
+  try {
+    validateOptions(args.options);
+    CliProgress cli(true);
+    const PipelineOptions& o = args.options;
+    std::vector<Row> rows;
+
+    if (!args.mrfPath.empty()) return runBenchMrf(args);
+
+    LoadedMesh loaded;
+    rows.push_back(measure("load + validate", 1, [&] {
+      if (args.input.empty()) {
+        loaded.mesh = makeDefaultModel();
+        loaded.inputTriangles = loaded.mesh.numFaces();
+        loaded.path = "(built-in default model)";
+        for (int i = 0; i < loaded.inputTriangles; ++i) loaded.inputToFace.push_back(i);
+      } else {
+        loaded = loadMesh(args.input);
+      }
+      if (args.faces > 0) {
+        loaded.mesh = bench::subdivideToAtLeast(loaded.mesh, args.faces);
+        loaded.inputTriangles = loaded.mesh.numFaces();
+        loaded.inputToFace.resize(loaded.inputTriangles);
+        for (int i = 0; i < loaded.inputTriangles; ++i) loaded.inputToFace[i] = i;
+      }
+    }));
+    std::printf("mesh: %s, %d faces, %d vertices; %d directions, gamma %g, lambda %g, threads %d\n",
+                loaded.path.c_str(), loaded.mesh.numFaces(), loaded.mesh.numVertices(), o.directions, o.gamma, o.lambda,
+                o.threads);
+    PreparedMesh mesh;
+    rows.push_back(measure("prepare (unit cube, topology)", 1, [&] { mesh = prepareMesh(loaded); }));
+
+    std::vector<Vec3> dirs;
+    rows.push_back(measure("directions (+ refinement)", args.repeats, [&] { dirs = computeDirections(mesh, o); }));
+    rows.back().work = std::to_string(dirs.size()) + " directions";
+
+    std::vector<CandidateSet> sets;
+    rows.push_back(measure("candidate sets + gamma", args.repeats, [&] {
+      FaceSetOptions fopt;
+      fopt.gamma = o.gamma;
+      sets = buildCandidateSets(mesh.unit, mesh.topology, dirs, fopt);
+    }));
+    int64_t entries = 0, flipped = 0;
+    for (const CandidateSet& s : sets) {
+      entries += s.faces.size();
+      for (uint8_t f : s.flags) flipped += (f & kFlipped) != 0;
+    }
+    rows.back().work = std::to_string(sets.size()) + " sets, " + std::to_string(entries) + " entries, " +
+                       std::to_string(flipped) + " absorbed flipped";
+
+    // Occlusion: ours on all sets; the reference (CGAL box_intersection_d + exact
+    // tests, Sec 7) on an evenly spaced sample of sets, and ours on the same sample.
+    const std::vector<CandidateSet> unmarked = sets;
+    OcclusionStats ostats;
+    rows.push_back(measure("occlusion (all sets)", args.repeats, [&] {
+      sets = unmarked;
+      ostats = OcclusionStats{};
+      markOccludedFaces(mesh.unit, mesh.topology, sets, OcclusionOptions{}, {}, &ostats);
+    }));
+    int64_t occluded = 0;
+    for (const CandidateSet& s : sets)
+      for (uint8_t f : s.flags) occluded += (f & kOccluded) != 0;
+    rows.back().work = std::to_string(occluded) + " occluded entries, " + std::to_string(ostats.setsShortcut) + "/" +
+                       std::to_string(sets.size()) + " sets by the boundary shortcut";
+    {
+      std::vector<CandidateSet> sample;
+      const int k = std::min<int>(args.referenceSets, unmarked.size());
+      for (int i = 0; i < k; ++i) sample.push_back(unmarked[static_cast<size_t>(i) * unmarked.size() / k]);
+      std::vector<CandidateSet> oursSample = sample;
+      Row row;
+      row.stage = "occlusion (sample of " + std::to_string(k) + ")";
+      row.wall = timeOnce([&] { markOccludedFaces(mesh.unit, mesh.topology, oursSample, OcclusionOptions{}); });
+      int64_t pairs = 0;
+      std::vector<std::vector<uint8_t>> ref;
+      row.reference = timeOnce([&] { ref = bench::referenceOccludedEntries(mesh.unit, sample, &pairs); });
+      int64_t mismatches = 0;
+      for (int s = 0; s < k; ++s)
+        for (size_t i = 0; i < sample[s].faces.size(); ++i)
+          mismatches += ((oursSample[s].flags[i] & kOccluded) != 0) != (ref[s][i] != 0);
+      row.work = std::to_string(pairs) + " reference pairs";
+      row.agreement = mismatches == 0 ? "same occluded faces" : "MISMATCH: " + std::to_string(mismatches) + " entries";
+      rows.push_back(row);
+    }
+
+    const UserConstraints constraints = constraintsForPreparedMesh(mesh, {});
+    const SegmentationProblem problem = makeProblem(mesh, sets, constraints, o);
+    SegmentResult seg;
+    rows.push_back(measure("alpha-expansion (1 run)", args.repeats, [&] {
+      SegmentOptions sopt;
+      sopt.restarts = 1;
+      sopt.seed = o.seed;
+      sopt.threads = o.threads;
+      seg = segment(problem, sopt);
+    }));
+    {
+      Row& row = rows.back();
+      row.work = std::to_string(seg.stats.expansionsRun) + " expansions run, " +
+                 std::to_string(seg.stats.expansionsSkipped) + " skipped, " + std::to_string(seg.stats.cycles) +
+                 " cycles, E = " + std::to_string(seg.energy.finite()) + " (hard " + std::to_string(seg.energy.hard) + ")";
+      if (args.referenceAlpha) {
+        std::vector<int> refLabels;
+        Energy refEnergy;
+        row.reference = timeOnce([&] { refEnergy = bench::referenceAlphaExpansion(problem, o.seed, &refLabels); });
+        const double rel = (seg.energy.finite() - refEnergy.finite()) / std::max(1e-12, refEnergy.finite());
+        char buf[160];
+        std::snprintf(buf, sizeof buf, "reference E = %.6g (hard %lld); ours %+.3f%% %s", refEnergy.finite(),
+                      static_cast<long long>(refEnergy.hard), 100.0 * rel,
+                      (seg.energy.hard <= refEnergy.hard && rel <= 0.005) ? "(ok: within 0.5% or better)" : "(WORSE)");
+        row.agreement = buf;
+      }
+    }
+
+    std::vector<int> facePart;
+    const std::vector<Part> parts = extractParts(mesh.topology, seg.labels, sets, &facePart);
+    std::vector<Vec3> partDirs;
+    for (const Part& p : parts) partDirs.push_back(p.direction);
+    ArapOptions aopt;
+    aopt.iterations = o.arapIterations;
+    ArapResult arap;
+    rows.push_back(measure("ARAP (" + std::to_string(o.arapIterations) + " it., factorization incl.)", args.repeats, [&] {
+      arap = deformParts(mesh.unit, mesh.topology, facePart, partDirs, constraints.noDeform, aopt, {});
+    }));
+    {
+      Row& row = rows.back();
+      row.work = std::to_string(parts.size()) + " parts, violating " + std::to_string(arap.violatingBefore) + " -> " +
+                 std::to_string(arap.violatingAfter);
+      ArapResult ref;
+      row.reference = timeOnce([&] { ref = referenceDeformParts(mesh.unit, mesh.topology, facePart, partDirs, constraints.noDeform, aopt, {}); });
+      double maxDiff = 0.0;
+      for (size_t i = 0; i < ref.V.size(); ++i) maxDiff = std::max(maxDiff, (ref.V[i] - arap.V[i]).norm());
+      char buf[96];
+      std::snprintf(buf, sizeof buf, "max |V_ours - V_ref| = %.2e %s", maxDiff, maxDiff <= 1e-6 ? "(ok <= 1e-6)" : "(DIFFERS)");
+      row.agreement = buf;
+    }
+
+    // The whole command as a user runs it: one restart, output and check included.
+    const std::string outDir = args.outDir.empty() ? "parting-bench-out" : args.outDir;
+    bool checkOk = false;
+    rows.push_back(measure("whole segment (1 restart)", 1, [&] {
+      PipelineOptions whole = o;
+      whole.restarts = 1;
+      const PreparedMesh prepared = prepareMesh(loaded);
+      const PipelineResult result = runPipeline(prepared, constraints, whole);
+      writeOutputDirectory(outDir, prepared, result, /*writeInputCopy=*/true);
+      checkOk = checkOutputDirectory(outDir + "/input.obj", outDir).ok;
+    }));
+    rows.back().work = std::string("output + check ") + (checkOk ? "passed" : "FAILED");
+
+    printTable(rows);
+    return checkOk ? kExitOk : kExitFailure;
+  } catch (const InputError& e) {
+    std::fprintf(stderr, "parting: %s\n", e.what());
+    return kExitBadInput;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "parting: bench: %s\n", e.what());
+    return kExitFailure;
+  }
+}
+
+}  // namespace parting::app

@@ -1,0 +1,93 @@
+#include "app/screenshot.h"
+
+#include "app/editor_imgui_renderer.h"
+#include "app/gl_context.h"
+#include "app/session_io.h"
+#include "core/errors.h"
+#include "render/image.h"
+#include "render/renderer.h"
+#include "ui/panel.h"
+
+#include <imgui.h>
+#include <stb_image_write.h>
+
+#include <cstdio>
+
+namespace parting {
+namespace {
+
+void applyViewName(EditorState& state, const std::string& name) {
+  if (name.empty()) return;
+  if (name == "part") {
+    const Snapshot* snap = state.snapshot.get();
+    const int p = state.selectedPart >= 0 ? state.selectedPart : 0;
+    if (snap && snap->parts && p < static_cast<int>(snap->parts->directions.size())) {
+      viewFromDirection(state.camera, snap->parts->directions[p]);
+    }
+    return;
+  }
+  if (!setStandardView(state.camera, name)) throw InputError("--view: unknown view '" + name + "'");
+}
+
+Image renderHeadless(EditorState& state, const ScreenshotArgs& args) {
+  auto context = createOsMesaContext(args.width, args.height);
+  const GlApi& gl = context->gl();
+  Renderer renderer(gl);
+  SceneSync sync;
+  Scene scene;
+  sync.update(state, scene);
+  if (!args.panel) {
+    renderer.draw(scene, state.camera, args.width, args.height);
+    return readFramebuffer(gl, args.width, args.height);
+  }
+  // No platform backend headless: size and time are set by hand, and a few
+  // frames are run so that windows settle their layout before the capture.
+  ImGuiContext* imgui = ImGui::CreateContext();
+  ImGuiIO& io = ImGui::GetIO();
+  io.IniFilename = nullptr;
+  io.DisplaySize = ImVec2(static_cast<float>(args.width), static_cast<float>(args.height));
+  io.DeltaTime = 1.0f / 60.0f;
+  Image image;
+  {
+    ImGuiGlRenderer imguiRenderer(gl);
+    const int x0 = std::min(sceneViewportX(state), args.width / 2);
+    for (int frame = 0; frame < 3; ++frame) {
+      ImGui::NewFrame();
+      drawPanel(state, io.DisplaySize.y);
+      drawLegendLabels(state, float(x0), float(args.width - x0), io.DisplaySize.y);
+      ImGui::Render();
+      renderer.draw(scene, state.camera, x0, 0, args.width - x0, args.height);
+      imguiRenderer.render(ImGui::GetDrawData(), args.width, args.height);
+    }
+    image = readFramebuffer(gl, args.width, args.height);
+  }
+  ImGui::DestroyContext(imgui);
+  return image;
+}
+
+}  // namespace
+
+int runScreenshot(const ScreenshotArgs& args) {
+  try {
+    if (args.width < 16 || args.height < 16 || args.width > 8192 || args.height > 8192) {
+      throw InputError("--size: width and height must be 16..8192");
+    }
+    EditorState state;
+    openDocument(state, args.input);
+    applyViewName(state, args.view);
+    if (args.exploded >= 0) state.view.explode = std::min(args.exploded, 1.0f);
+    const Image image = renderHeadless(state, args);
+    if (!stbi_write_png(args.output.c_str(), image.width, image.height, 4, image.rgba.data(), image.width * 4)) {
+      throw InputError(args.output, "cannot write PNG");
+    }
+    return 0;
+  } catch (const InputError& e) {
+    std::fprintf(stderr, "parting: %s\n", e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "parting: screenshot: %s\n", e.what());
+    return 1;
+  }
+}
+
+}  // namespace parting

@@ -1,0 +1,418 @@
+#include "app/worker.h"
+
+#include "core/errors.h"
+#include "ui/constraint_check.h"
+
+#include <chrono>
+#include <cmath>
+#include <deque>
+#include <functional>
+
+namespace parting {
+
+// Weak until core/pipeline.cpp defines it, so the executable links while the
+// output writer is being written; export reports that it is unavailable.
+void writeOutputDirectory(const std::string& dir, const PreparedMesh& mesh, const PipelineResult& result,
+                          bool writeInputCopy) __attribute__((weak));
+
+namespace {
+using Clock = std::chrono::steady_clock;
+}
+
+void SnapshotChannel::publish(std::shared_ptr<const Snapshot> snapshot) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  latest_ = std::move(snapshot);
+  generation_.store(latest_->generation, std::memory_order_release);
+}
+
+std::shared_ptr<const Snapshot> SnapshotChannel::latest() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return latest_;
+}
+
+struct OptimizationWorker::Pending {
+  std::optional<std::shared_ptr<const PreparedMesh>> mesh;
+  std::optional<PipelineOptions> options;
+  std::optional<std::pair<UserConstraints, uint64_t>> constraints;
+  std::optional<std::pair<std::vector<int>, std::vector<Vec3>>> restore;
+  std::optional<std::string> exportDir;
+  bool run = false, stop = false, restart = false, deform = false, quit = false;
+  bool any() const {
+    return mesh || options || constraints || restore || exportDir || run || stop || restart || deform || quit;
+  }
+};
+
+struct OptimizationWorker::State {
+  std::shared_ptr<const PreparedMesh> mesh;
+  PipelineOptions options;
+  bool haveOptions = false;
+  UserConstraints constraints;
+  uint64_t constraintsVersion = 0;
+  std::vector<Vec3> directions;
+  std::shared_ptr<const std::vector<CandidateSet>> sets;
+  std::shared_ptr<const std::vector<Vec3>> setDirections;
+  std::unique_ptr<AlphaExpansionSolver> solver;
+  std::optional<std::pair<std::vector<int>, std::shared_ptr<const std::vector<Vec3>>>> restore;
+  bool needSets = false, running = false, converged = false, needDeform = false, randomStart = true;
+  bool checkFeasibility = false;
+  std::optional<std::string> exportDir;
+  std::shared_ptr<const DeformedResult> deformed;
+  int64_t expansions = 0;
+  std::string stage = "idle";
+  double progress = 0.0, stageSeconds = 0.0;
+  std::deque<LogEntry> messages;
+  uint64_t messageSequence = 0, generation = 0;
+  Clock::time_point lastPublish;
+  std::mutex publishMutex;  ///< progress callbacks publish from pool threads
+
+  void log(LogEntry::Level level, const std::string& text, std::vector<int> faces = {}) {
+    messages.push_back({level, text, std::move(faces), ++messageSequence});
+    if (messages.size() > 100) messages.pop_front();
+  }
+  bool hasWork() const {
+    return mesh && (needSets || needDeform || exportDir || (checkFeasibility && sets) || (running && sets));
+  }
+};
+
+OptimizationWorker::OptimizationWorker(const WorkerOptions& options)
+    : options_(options), pending_(std::make_unique<Pending>()), state_(std::make_unique<State>()) {
+  auto first = std::make_shared<Snapshot>();
+  first->stage = "idle";
+  channel_.publish(first);
+  thread_ = std::thread([this] { loop(); });
+}
+
+OptimizationWorker::~OptimizationWorker() {
+  post([](Pending& p) { p.quit = true; }, true);
+  thread_.join();
+}
+
+void OptimizationWorker::post(const std::function<void(Pending&)>& edit, bool cancel) {
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    edit(*pending_);
+  }
+  if (cancel) cancel_.store(true);
+  wake_.notify_one();
+}
+
+void OptimizationWorker::setMesh(std::shared_ptr<const PreparedMesh> mesh) {
+  post([&](Pending& p) { p = Pending{}, p.mesh = std::move(mesh); }, true);
+}
+void OptimizationWorker::setOptions(const PipelineOptions& options) {
+  post([&](Pending& p) { p.options = options; }, true);
+}
+void OptimizationWorker::setConstraints(const UserConstraints& constraints, uint64_t version) {
+  post([&](Pending& p) { p.constraints = std::make_pair(constraints, version); }, false);
+}
+void OptimizationWorker::restoreLabeling(std::vector<int> labels, std::vector<Vec3> directions) {
+  post([&](Pending& p) { p.restore = std::make_pair(std::move(labels), std::move(directions)); }, false);
+}
+void OptimizationWorker::run() {
+  post([](Pending& p) { p.run = true, p.stop = false; }, false);
+}
+void OptimizationWorker::stop() {
+  post([](Pending& p) { p.stop = true, p.run = false; }, true);
+}
+void OptimizationWorker::restart() {
+  post([](Pending& p) { p.restart = true; }, true);
+}
+void OptimizationWorker::deform() {
+  post([](Pending& p) { p.deform = true; }, false);
+}
+void OptimizationWorker::exportTo(const std::string& dir) {
+  post([&](Pending& p) { p.exportDir = dir; }, false);
+}
+
+bool OptimizationWorker::idle() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return !pending_->any() && !busy_.load();
+}
+
+namespace {
+
+/// Session labels (into `directions`) -> candidate-set labels: face f gets the
+/// set that contains it and has the same direction. Empty if any face fails.
+std::vector<int> matchLabels(const std::vector<int>& labels, const std::vector<Vec3>& directions,
+                             const std::vector<CandidateSet>& sets) {
+  std::vector<int> out(labels.size(), -1);
+  for (size_t s = 0; s < sets.size(); ++s) {
+    for (int f : sets[s].faces) {
+      if (f >= static_cast<int>(labels.size()) || out[f] >= 0) continue;
+      const int l = labels[f];
+      if (l >= 0 && l < static_cast<int>(directions.size()) &&
+          (directions[l] - sets[s].direction).norm() < 1e-9) {
+        out[f] = static_cast<int>(s);
+      }
+    }
+  }
+  for (int l : out)
+    if (l < 0) return {};
+  return out;
+}
+
+bool setsAffected(const PipelineOptions& a, const PipelineOptions& b) {
+  return a.gamma != b.gamma || a.directions != b.directions || a.refineDirections != b.refineDirections ||
+         a.buildVolume != b.buildVolume;
+}
+
+}  // namespace
+
+void OptimizationWorker::loop() {
+  State& s = *state_;
+  auto snapshot = [&](bool force) {
+    std::lock_guard<std::mutex> lock(s.publishMutex);
+    const auto now = Clock::now();
+    if (!force && std::chrono::duration<double>(now - s.lastPublish).count() < options_.publishInterval) return;
+    s.lastPublish = now;
+    auto snap = std::make_shared<Snapshot>();
+    snap->generation = ++s.generation;
+    snap->stage = s.stage;
+    snap->progress = s.progress;
+    snap->running = s.running;
+    snap->converged = s.converged;
+    snap->setsReady = s.sets != nullptr;
+    snap->setCount = s.sets ? static_cast<int>(s.sets->size()) : 0;
+    if (s.solver) {
+      snap->labels = s.solver->labels();
+      snap->labelDirections = s.setDirections;
+      snap->energy = s.solver->energy();
+      if (s.converged && snap->energy.hard > 0) snap->hardViolations = s.solver->violatingFaces();
+    } else if (s.restore) {
+      snap->labels = s.restore->first;
+      snap->labelDirections = s.restore->second;
+    }
+    if (s.mesh && !snap->labels.empty() && snap->labelDirections) {
+      snap->parts = std::make_shared<const DisplayParts>(computeDisplayParts(
+          s.mesh->loaded.mesh, s.mesh->topology, s.mesh->normals, snap->labels, *snap->labelDirections));
+    }
+    snap->expansions = s.expansions;
+    snap->deformed = s.deformed;
+    snap->constraintsVersion = s.constraintsVersion;
+    snap->messages.assign(s.messages.begin(), s.messages.end());
+    snap->stageSeconds = s.stageSeconds;
+    channel_.publish(std::move(snap));
+  };
+  Progress progress;
+  progress.cancel = &cancel_;
+  progress.onReport = [&](const std::string& stage, double fraction) {
+    {
+      std::lock_guard<std::mutex> lock(s.publishMutex);
+      s.progress = fraction;
+      (void)stage;
+    }
+    snapshot(false);
+  };
+
+  auto applyEdits = [&](Pending& p) {
+    if (p.mesh) {
+      s.mesh = *p.mesh;
+      s.sets.reset();
+      s.setDirections.reset();
+      s.solver.reset();
+      s.deformed.reset();
+      s.restore.reset();
+      s.constraints = {};
+      if (s.mesh) s.constraints.resize(s.mesh->loaded.mesh.numFaces());
+      s.needSets = s.mesh != nullptr;
+      s.running = s.converged = s.needDeform = false;
+      s.randomStart = true;
+      s.expansions = 0;
+    }
+    if (p.options) {
+      const PipelineOptions before = s.options;
+      s.options = *p.options;
+      if (!s.haveOptions || setsAffected(before, s.options)) {
+        if (s.haveOptions && s.sets) s.log(LogEntry::Level::Info, "parameters changed: recomputing the candidate sets");
+        s.needSets = s.mesh != nullptr;
+        s.solver.reset();
+        s.sets.reset();
+        s.randomStart = true;
+      } else if (s.solver && before.lambda != s.options.lambda) {
+        s.solver->setLambda(s.options.lambda);  // Sec 5.3: continue from the current labeling
+        s.converged = false;
+      }
+      if (s.solver && before.shell != s.options.shell) {  // a different problem: rebuild, keep the labels
+        const std::vector<int> labels = s.solver->labels();
+        SegmentationProblem problem{&s.mesh->unit, &s.mesh->topology, s.sets.get(), s.constraints,
+                                    s.options.lambda, s.options.shell};
+        s.solver = std::make_unique<AlphaExpansionSolver>(problem);
+        s.solver->setLabeling(labels, s.options.seed);
+        s.converged = false;
+      }
+      s.haveOptions = true;
+    }
+    if (p.constraints) {
+      s.constraints = p.constraints->first;
+      s.constraintsVersion = p.constraints->second;
+      if (s.solver) s.solver->setConstraints(s.constraints);
+      s.converged = false;
+      s.checkFeasibility = true;
+    }
+    if (p.restore) {
+      s.restore = std::make_pair(std::move(p.restore->first),
+                                 std::make_shared<const std::vector<Vec3>>(std::move(p.restore->second)));
+      s.randomStart = false;
+    }
+    if (p.restart) {
+      s.solver.reset();
+      s.restore.reset();
+      s.randomStart = true;
+      s.running = true;
+      s.expansions = 0;
+    }
+    if (p.run) s.running = true;
+    if (p.stop) s.running = false;
+    if (p.deform) s.needDeform = true;
+    if (p.exportDir) s.exportDir = p.exportDir;
+  };
+
+  auto timed = [&](const char* stage, const std::function<void()>& work) {
+    s.stage = stage;
+    s.progress = 0.0;
+    snapshot(true);
+    const auto t0 = Clock::now();
+    work();
+    s.stageSeconds = std::chrono::duration<double>(Clock::now() - t0).count();
+    s.progress = 1.0;
+  };
+
+  auto computeSets = [&] {
+    timed("directions", [&] { s.directions = computeDirections(*s.mesh, s.options, progress); });
+    timed("candidate sets", [&] {
+      s.sets = std::make_shared<const std::vector<CandidateSet>>(
+          computeCandidateSets(*s.mesh, s.directions, s.options, progress));
+    });
+    auto directions = std::make_shared<std::vector<Vec3>>();
+    for (const CandidateSet& c : *s.sets) directions->push_back(c.direction);
+    s.setDirections = directions;
+    s.needSets = false;
+    s.checkFeasibility = true;
+    s.log(LogEntry::Level::Info, std::to_string(s.directions.size()) + " directions, " +
+                                     std::to_string(s.sets->size()) + " candidate sets (" +
+                                     std::to_string(s.stageSeconds).substr(0, 5) + " s)");
+  };
+
+  auto createSolver = [&] {
+    SegmentationProblem problem{&s.mesh->unit, &s.mesh->topology, s.sets.get(), s.constraints,
+                                s.options.lambda, s.options.shell};
+    s.solver = std::make_unique<AlphaExpansionSolver>(problem);
+    std::vector<int> start;
+    if (!s.randomStart && s.restore) start = matchLabels(s.restore->first, *s.restore->second, *s.sets);
+    if (!start.empty()) {
+      s.solver->setLabeling(start, s.options.seed);
+      s.log(LogEntry::Level::Info, "continuing from the session's labeling");
+    } else {
+      if (s.restore) s.log(LogEntry::Level::Warning, "the session's labeling does not fit the new sets: restarting");
+      s.solver->initializeRandom(s.options.seed);
+    }
+    s.restore.reset();
+    s.converged = false;
+  };
+
+  auto step = [&] {
+    s.stage = "expansion";
+    const ExpansionStep result = s.solver->step();
+    ++s.expansions;
+    s.progress = 0.0;
+    if (result.converged) {
+      s.converged = true;
+      s.running = false;
+      s.stage = "converged";
+      s.progress = 1.0;
+      const Energy e = s.solver->energy();
+      if (e.hard > 0) {
+        s.log(LogEntry::Level::Warning,
+              "infeasible constraints: " + std::to_string(e.hard) + " hard terms remain (faces framed)",
+              s.solver->violatingFaces());
+      } else if (options_.autoDeform) {
+        s.needDeform = true;
+      }
+    }
+    snapshot(result.converged || result.improved);
+  };
+
+  auto deformNow = [&] {
+    if (!s.solver) {
+      s.needDeform = false;
+      return;
+    }
+    const std::vector<int> labels = s.solver->labels();
+    timed("deform", [&] {
+      s.deformed = std::make_shared<const DeformedResult>(
+          deformAndRemesh(*s.mesh, *s.sets, labels, s.constraints, s.options, progress));
+    });
+    s.needDeform = false;
+    s.stage = s.converged ? "converged" : "idle";
+    s.log(LogEntry::Level::Info, "deformed: " + std::to_string(s.deformed->violatingBefore) + " -> " +
+                                     std::to_string(s.deformed->violatingAfterArap) + " faces violate (C1), " +
+                                     std::to_string(s.deformed->remeshedFaces) + " remeshed");
+    for (const std::string& f : s.deformed->failures) s.log(LogEntry::Level::Warning, f);
+  };
+
+  auto exportNow = [&] {
+    const std::string dir = *s.exportDir;
+    s.exportDir.reset();
+    if (!s.solver) {
+      s.log(LogEntry::Level::Error, "export: nothing to export yet (run the optimization first)");
+      return;
+    }
+    if (!s.deformed) deformNow();
+    PipelineResult result;
+    result.options = s.options;
+    result.directions = s.directions;
+    result.sets = *s.sets;
+    result.segmentation.labels = s.solver->labels();
+    result.segmentation.energy = s.solver->energy();
+    result.segmentation.stats = s.solver->stats();
+    result.deformed = *s.deformed;
+    if (!&writeOutputDirectory) throw std::runtime_error("export: the output writer is not in this build yet");
+    timed("export", [&] { writeOutputDirectory(dir, *s.mesh, result, s.mesh->loaded.path.empty()); });
+    s.stage = "idle";
+    s.log(LogEntry::Level::Info, "exported to " + dir);
+  };
+
+  while (true) {
+    Pending edits;
+    {
+      std::unique_lock<std::mutex> lock(mutex_);
+      wake_.wait(lock, [&] { return pending_->any() || s.hasWork(); });
+      edits = std::move(*pending_);
+      *pending_ = Pending{};
+      cancel_.store(false);
+      busy_.store(true);
+    }
+    if (edits.quit) break;
+    try {
+      applyEdits(edits);
+      if (edits.any()) snapshot(true);
+      if (!s.mesh) {
+      } else if (s.needSets) {
+        computeSets();
+      } else if (s.checkFeasibility && s.sets) {
+        s.checkFeasibility = false;
+        for (const ConstraintIssue& issue : checkConstraintFeasibility(s.mesh->topology, *s.sets, s.constraints)) {
+          s.log(LogEntry::Level::Warning, "infeasible: " + issue.message, issue.faces);
+        }
+      } else if (s.running) {
+        if (!s.solver) createSolver();
+        step();
+      } else if (s.needDeform) {
+        deformNow();
+      } else if (s.exportDir) {
+        exportNow();
+      }
+    } catch (const Cancelled&) {
+      s.stage = "cancelled";
+    } catch (const std::exception& e) {
+      s.log(LogEntry::Level::Error, e.what());
+      s.running = s.needDeform = s.needSets = false;
+      s.exportDir.reset();
+      s.stage = "error";
+    }
+    snapshot(!s.running);
+    busy_.store(false);
+  }
+}
+
+}  // namespace parting

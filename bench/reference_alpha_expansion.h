@@ -1,0 +1,24 @@
+// Reference alpha-expansion for the benchmark and for tests: the plain method
+// of Boykov et al. 2001 with Delong et al.'s label costs, as gco-v3 runs it
+// (Sec 7: the paper used a modified gco). Full cycles over all labels in a
+// random order, a max-flow graph over the whole mesh rebuilt for every
+// expansion, no skipping, a from-scratch energy after every move. Same energy
+// as core/alpha_expansion.h (Eq. 5-8), written independently of it so that
+// each checks the other.
+#pragma once
+
+#include "core/alpha_expansion.h"
+
+#include <cstdint>
+#include <vector>
+
+namespace parting::bench {
+
+/// Runs to convergence (a full cycle without improvement, at most 50 cycles)
+/// from a coherent initial labeling (each face takes the first label in a
+/// random order, from `seed`, that contains it and is allowed for it). Writes
+/// the labels to *labels if given and returns their energy. Throws InputError
+/// if a face has no allowed label.
+Energy referenceAlphaExpansion(const SegmentationProblem& problem, uint64_t seed, std::vector<int>* labels);
+
+}  // namespace parting::bench

@@ -1,0 +1,765 @@
+// Alpha-expansion with label costs (Sec 5.2; Boykov et al. 2001, Delong et al.
+// 2012) on the compact LabelingModel (core/mrf_io.h). The solver never builds
+// an index face -> labels: a face's flag under its current label is cached and
+// updated when the face switches.
+//
+// Speed (the paper's gco run takes minutes): an expansion is skipped when it
+// provably cannot lower the energy, either because nothing near L_alpha changed
+// since alpha last failed, or because an upper bound on its gain is <= 0. The
+// first tests work on blocks of ~256 edge-connected faces, so they cost
+// O(#blocks of L_alpha); the exact bound then costs one pass over L_alpha. A
+// skipped expansion would have been rejected, so skipping never changes the
+// result.
+//
+// Submodularity (Eq. 8) of every expansion with "infinite" = K: for a seam
+// edge p-q with current labels b = l_p, c = l_q (b, c != alpha) the move costs
+// are A = V(b, c), B = V(b, alpha), C = V(alpha, c), D = V(alpha, alpha) = 0 and
+// we need B + C >= A + D. If b == c, A = 0. Otherwise A is len or K. Each cause
+// of a K in A is also a cause in B or C: "p no-seam under b" and "d_b . t_q < 0"
+// are causes of B (p keeps b there, q's neighbour label is b), "q no-seam under
+// c" and "d_c . t_p < 0" are causes of C. So A = K implies B + C >= K, and
+// A = len implies B >= len (b != alpha, so B is len or K). K is larger than any
+// change of the finite part the move can make (see fineGain), so the cut
+// minimizes the hard count first, as Energy::operator< does. Hard terms are
+// counted exactly outside the cut (Energy::hard).
+#include "core/alpha_expansion.h"
+
+#include "core/errors.h"
+#include "core/mrf_io.h"
+
+#include <maxflow/graph.h>
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <cmath>
+#include <atomic>
+#include <exception>
+#include <mutex>
+#include <string>
+#include <thread>
+#include <cstdio>
+
+namespace parting {
+
+namespace {
+
+using FlowGraph = maxflow::Graph<double, double, double>;
+using ModelLabel = LabelingModel::Label;
+
+void throwGraphError(const char* message) { throw std::runtime_error(std::string("max-flow: ") + message); }
+
+uint64_t splitmix64(uint64_t x) {
+  x += 0x9E3779B97F4A7C15ull;
+  x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ull;
+  x = (x ^ (x >> 27)) * 0x94D049BB133111EBull;
+  return x ^ (x >> 31);
+}
+
+/// Fisher-Yates with our own generator: std::shuffle's results differ between
+/// standard libraries, and "same seed, same labels" must hold everywhere.
+std::vector<int> randomPermutation(int n, uint64_t seed) {
+  std::vector<int> p(n);
+  for (int i = 0; i < n; ++i) p[i] = i;
+  uint64_t state = splitmix64(seed);
+  for (int i = n - 1; i > 0; --i) {
+    state = splitmix64(state);
+    const int j = static_cast<int>((static_cast<unsigned __int128>(state) * (i + 1)) >> 64);
+    std::swap(p[i], p[j]);
+  }
+  return p;
+}
+
+/// Index of face f among label L's entries, or -1.
+int entryOf(const ModelLabel& L, int f) {
+  const int* it = std::lower_bound(L.faces, L.faces + L.size, f);
+  return it != L.faces + L.size && *it == f ? static_cast<int>(it - L.faces) : -1;
+}
+
+bool isSubset(const uint64_t* a, const uint64_t* b, int words) {
+  for (int w = 0; w < words; ++w)
+    if (a[w] & ~b[w]) return false;
+  return true;
+}
+
+}  // namespace
+
+std::vector<SeamEdge> seamEdges(const TriMesh& mesh, const MeshTopology& topology) {
+  std::vector<int> interior;
+  interior.reserve(topology.numEdges());
+  for (int e = 0; e < topology.numEdges(); ++e)
+    if (!topology.isBoundaryEdge(e)) interior.push_back(e);
+  // Eq. 2 for the edge as it runs in face f, a -> b: t = n_f x (v_a - v_b).
+  const auto tangent = [&](int f, int e) -> Vec3 {
+    for (int k = 0; k < 3; ++k)
+      if (topology.faceEdges[f][k] == e) {
+        const Vec3 t = faceNormal(mesh, f).cross(mesh.V[mesh.F[f][k]] - mesh.V[mesh.F[f][(k + 1) % 3]]);
+        const double n = t.norm();
+        return n > 0.0 ? Vec3(t / n) : Vec3::Zero();
+      }
+    return Vec3::Zero();
+  };
+  std::vector<SeamEdge> out(interior.size());
+  tbb::parallel_for(size_t(0), interior.size(), [&](size_t i) {
+    const int e = interior[i];
+    SeamEdge& s = out[i];
+    s.f = topology.edgeFaces[e][0];
+    s.g = topology.edgeFaces[e][1];
+    s.length = (mesh.V[topology.edgeVertices[e][0]] - mesh.V[topology.edgeVertices[e][1]]).norm();
+    s.tf = tangent(s.f, e);
+    s.tg = tangent(s.g, e);
+  });
+  return out;
+}
+
+struct AlphaExpansionSolver::Impl {
+  std::shared_ptr<const LabelingModel> model;
+  SegmentationProblem problem;  // current constraints and lambda
+  AlphaExpansionOptions options;
+  std::vector<uint8_t> mask;    // FaceMaskBit per face
+  double K = 1.0;               // "infinity" inside the current cut: above any change of its finite part
+  double eps = 0.0;             // finite energy changes below this are round-off
+  bool initialized = false;
+
+  // The labeling and what is cached about it.
+  std::vector<int> labels;
+  std::vector<uint8_t> noSeam;                    // per face: s(f, l_f) of Eq. 7
+  std::vector<int> count, used, usedPos;          // faces per label; labels in use; position in `used`
+  std::vector<std::vector<int>> blockCount;       // per label, allocated on first use: its faces per block
+  std::vector<std::vector<uint64_t>> blockBits;   // per label: the blocks where blockCount > 0
+  std::vector<int64_t> blockHard;                 // per block: hard edges with a face in it
+  std::vector<double> blockSeam;                  // per block: seam length on edges with a face in it
+  Energy energy;
+
+  // Change tracking. A block is stamped with the step in which a face in it or
+  // next to it switched; a label remembers the step it was last tried in and
+  // the step in which it last lost faces.
+  int64_t stepIndex = 0, sinceImprovement = 0;
+  std::vector<int64_t> blockStamp, lastTried, dropStamp;
+  std::vector<int> order;
+  int pos = 0;
+  ExpansionStats stats;
+
+  // Expansion scratch, reused by every expansion.
+  std::unique_ptr<FlowGraph> graph;
+  std::vector<int> nodeOf, nodeFace, varCount, auxOf, switched, touched;
+  std::vector<uint8_t> nodeNoSeam;
+  std::vector<char> x;
+  std::vector<double> u0, u1;
+
+  Impl(std::shared_ptr<const LabelingModel> m, const AlphaExpansionOptions& o)
+      : model(std::move(m)), problem(model->base), options(o), mask(model->faceMasks(problem.constraints)) {
+    const int nl = numLabels(), nf = model->numFaces;
+    count.assign(nl, 0);
+    usedPos.assign(nl, -1);
+    blockCount.resize(nl);
+    blockBits.resize(nl);
+    lastTried.assign(nl, -1);
+    dropStamp.assign(nl, 0);
+    varCount.assign(nl, 0);
+    auxOf.assign(nl, -1);
+    switched.assign(nl, 0);
+    blockHard.assign(model->numBlocks, 0);
+    blockSeam.assign(model->numBlocks, 0.0);
+    blockStamp.assign(model->numBlocks, 0);
+    nodeOf.assign(nf, -1);
+    nodeFace.resize(model->maxLabelSize);
+    nodeNoSeam.resize(model->maxLabelSize);
+    x.resize(model->maxLabelSize);
+    updateScale();
+  }
+
+  int numLabels() const { return static_cast<int>(model->labels.size()); }
+  double cost(int l) const { return problem.lambda * model->labels[l].weight; }
+  double value(PairCost c, const SeamEdge& e) const { return c == kHard ? K : c == kSeam ? e.length : 0.0; }
+  int other(const SeamEdge& e, int f) const { return e.f == f ? e.g : e.f; }
+  /// Eq. 7 with face f's label and flag given first, whichever side of e it is on.
+  PairCost costAt(const SeamEdge& e, int f, int lf, bool sf, int lo, bool so) const {
+    return e.f == f ? model->pairCost(e, lf, sf, lo, so, problem.shell) : model->pairCost(e, lo, so, lf, sf, problem.shell);
+  }
+  PairCost currentCost(const SeamEdge& e) const {
+    return model->pairCost(e, labels[e.f], noSeam[e.f], labels[e.g], noSeam[e.g], problem.shell);
+  }
+
+  void updateScale() { eps = 1e-12 * (1.0 + model->totalLength + problem.lambda * model->totalWeight); }
+
+  // --- labeling state -------------------------------------------------------
+
+  void addBlockCost(const SeamEdge& e, int64_t dh, double ds) {
+    const int b0 = model->faceBlock[e.f], b1 = model->faceBlock[e.g];
+    blockHard[b0] += dh;
+    blockSeam[b0] += ds;
+    if (b1 != b0) {
+      blockHard[b1] += dh;
+      blockSeam[b1] += ds;
+    }
+  }
+
+  void addUsed(int l) {
+    usedPos[l] = static_cast<int>(used.size());
+    used.push_back(l);
+    if (blockCount[l].empty()) {
+      blockCount[l].assign(model->numBlocks, 0);
+      blockBits[l].assign(model->blockWords, 0);
+    }
+  }
+  void removeUsed(int l) {
+    const int p = usedPos[l];
+    used[p] = used.back();
+    usedPos[used[p]] = p;
+    used.pop_back();
+    usedPos[l] = -1;
+  }
+  void addToLabel(int f, int l) {
+    if (count[l]++ == 0) addUsed(l);
+    const int b = model->faceBlock[f];
+    if (blockCount[l][b]++ == 0) blockBits[l][b >> 6] |= uint64_t(1) << (b & 63);
+  }
+  void removeFromLabel(int f, int l) {
+    const int b = model->faceBlock[f];
+    if (--blockCount[l][b] == 0) blockBits[l][b >> 6] &= ~(uint64_t(1) << (b & 63));
+    if (--count[l] == 0) removeUsed(l);
+    dropStamp[l] = stepIndex;
+  }
+
+  /// Recomputes everything derived from `labels` and `noSeam`; every label becomes dirty.
+  void rebuild() {
+    for (int l : std::vector<int>(used)) removeUsed(l);
+    std::fill(count.begin(), count.end(), 0);
+    for (int l = 0; l < numLabels(); ++l) std::fill(blockCount[l].begin(), blockCount[l].end(), 0);
+    for (auto& bits : blockBits) std::fill(bits.begin(), bits.end(), 0);
+    for (int f = 0; f < model->numFaces; ++f) addToLabel(f, labels[f]);
+    std::fill(blockHard.begin(), blockHard.end(), 0);
+    std::fill(blockSeam.begin(), blockSeam.end(), 0.0);
+    for (const SeamEdge& e : model->edges) {
+      const PairCost c = currentCost(e);
+      if (c != kSame) addBlockCost(e, c == kHard, c == kSeam ? e.length : 0.0);
+    }
+    refreshEnergy();
+    std::fill(lastTried.begin(), lastTried.end(), -1);
+    sinceImprovement = 0;
+  }
+
+  /// The energy totals from scratch, dropping round-off of the incremental sums.
+  void refreshEnergy() {
+    energy = Energy{};
+    for (const SeamEdge& e : model->edges) {
+      const PairCost c = currentCost(e);
+      energy.hard += c == kHard;
+      if (c == kSeam) energy.seam += e.length;
+    }
+    for (int l = 0; l < numLabels(); ++l)
+      if (count[l] > 0) energy.labelCost += cost(l);
+  }
+
+  void refreshNoSeam() {
+    noSeam.assign(model->numFaces, 0);
+    tbb::parallel_for(0, model->numFaces, [&](int f) {
+      const ModelLabel& L = model->labels[labels[f]];
+      noSeam[f] = LabelingModel::entryNoSeam(L.flags[entryOf(L, f)], mask[f]);
+    });
+  }
+
+  /// Gives every face with pending[f] the first label in `order` that contains
+  /// it and is allowed for it under `masks`.
+  void assignFirstAllowed(std::vector<int>& out, std::vector<char>& pending, int remaining,
+                          const std::vector<uint8_t>& masks) const {
+    for (int k = 0; k < numLabels() && remaining > 0; ++k) {
+      const ModelLabel& L = model->labels[order[k]];
+      for (int i = 0; i < L.size && remaining > 0; ++i) {
+        const int f = L.faces[i];
+        if (pending[f] && LabelingModel::entryAllowed(L.flags[i], masks[f])) {
+          out[f] = order[k];
+          pending[f] = 0;
+          --remaining;
+        }
+      }
+    }
+    if (remaining == 0) return;
+    const int f = static_cast<int>(std::find(pending.begin(), pending.end(), 1) - pending.begin());
+    throw InputError("face " + std::to_string(f) + ": no candidate set allows it" +
+                     ((masks[f] & kMaskNoDeform) ? " under its no-deform constraint" : ""));
+  }
+
+  /// Moves faces whose label is not allowed under `masks` to an allowed label
+  /// containing them: a neighbour's label if possible (no new seam or label),
+  /// else the first in the label order. Throws InputError, leaving `out` partly changed.
+  void repair(std::vector<int>& out, const std::vector<uint8_t>& masks) const {
+    const int nf = model->numFaces;
+    std::vector<char> bad(nf, 0);
+    tbb::parallel_for(0, nf, [&](int f) {
+      const ModelLabel& L = model->labels[out[f]];
+      bad[f] = !LabelingModel::entryAllowed(L.flags[entryOf(L, f)], masks[f]);
+    });
+    std::vector<char> pending(nf, 0);
+    int remaining = 0;
+    for (int f = 0; f < nf; ++f) {
+      if (!bad[f]) continue;
+      bool done = false;
+      for (int k = model->adjOffset[f]; k < model->adjOffset[f + 1] && !done; ++k) {
+        const int g = other(model->edges[model->adjEdge[k]], f);
+        if (bad[g]) continue;
+        const ModelLabel& L = model->labels[out[g]];
+        const int i = entryOf(L, f);
+        if (i >= 0 && LabelingModel::entryAllowed(L.flags[i], masks[f])) {
+          out[f] = out[g];
+          done = true;
+        }
+      }
+      if (!done) {
+        pending[f] = 1;
+        ++remaining;
+      }
+    }
+    if (remaining > 0) assignFirstAllowed(out, pending, remaining, masks);
+  }
+
+  void initialize(uint64_t seed) {
+    order = randomPermutation(numLabels(), seed);
+    std::vector<int> next(model->numFaces, -1);
+    std::vector<char> pending(model->numFaces, 1);
+    if (model->numFaces > 0) assignFirstAllowed(next, pending, model->numFaces, mask);
+    labels = std::move(next);
+    finishLabeling();
+  }
+
+  void finishLabeling() {
+    refreshNoSeam();
+    rebuild();
+    pos = 0;
+    initialized = true;
+  }
+
+  // --- skip tests -----------------------------------------------------------
+
+  const uint64_t* labelBits(int l) const { return &model->labelBlockBits[static_cast<size_t>(l) * model->blockWords]; }
+
+  /// False when alpha failed before and nothing its expansion depends on has
+  /// changed since: no face in or next to L_alpha switched (block stamps), and
+  /// no label that could now lie wholly inside L_alpha lost faces.
+  bool dirty(int alpha) const {
+    const int64_t t = lastTried[alpha];
+    if (t < 0) return true;
+    for (int k = model->labelBlockOffset[alpha]; k < model->labelBlockOffset[alpha + 1]; ++k)
+      if (blockStamp[model->labelBlocks[k]] > t) return true;
+    for (int b : used)
+      if (dropStamp[b] > t && b != alpha && isSubset(blockBits[b].data(), labelBits(alpha), model->blockWords))
+        return true;
+    return false;
+  }
+
+  /// Upper bound on the finite gain of expanding alpha from block sums: the
+  /// pairwise costs near L_alpha can at most vanish, labels can only vanish if
+  /// their blocks lie in alpha's, and alpha costs its label cost if unused.
+  /// Infinite when a hard term is near: the move might remove it.
+  double coarseGain(int alpha) const {
+    int64_t hard = 0;
+    double seam = 0.0;
+    for (int k = model->labelBlockOffset[alpha]; k < model->labelBlockOffset[alpha + 1]; ++k) {
+      hard += blockHard[model->labelBlocks[k]];
+      seam += blockSeam[model->labelBlocks[k]];
+    }
+    if (hard > 0) return HUGE_VAL;
+    double gain = seam;
+    for (int b : used)
+      if (b != alpha && isSubset(blockBits[b].data(), labelBits(alpha), model->blockWords)) gain += cost(b);
+    return count[alpha] == 0 ? gain - cost(alpha) : gain;
+  }
+
+  /// The same bound, exact: edges touching the variables, labels all of whose
+  /// faces are variables, and infinite only if a hard edge could become
+  /// finite (both faces variables, or the variable's switch clears it). Also sets K for the cut: larger than any change of
+  /// the finite part this move can make (all touching edges become seams or
+  /// stop being seams, the vanishing labels and alpha's cost), so that one
+  /// hard term outweighs it, as in Energy::operator<. A K local to the move,
+  /// rather than one over the whole problem, keeps the capacities within a
+  /// few orders of magnitude of the edge lengths: exact enough in doubles and
+  /// fast for the max-flow.
+  double fineGain(int alpha, int n) {
+    int64_t fixable = 0;  // hard edges this move could make finite
+    double seam = 0.0, touching = 0.0;
+    for (int i = 0; i < n; ++i) {
+      const int f = nodeFace[i];
+      for (int k = model->adjOffset[f]; k < model->adjOffset[f + 1]; ++k) {
+        const SeamEdge& e = model->edges[model->adjEdge[k]];
+        const int g = other(e, f), j = nodeOf[g];
+        if (j >= 0 && g < f) continue;  // counted from g
+        touching += e.length;
+        const PairCost c = currentCost(e);
+        if (c == kSeam) seam += e.length;
+        // With g a constant, f's switch is the only change this edge can see.
+        if (c == kHard && (j >= 0 || costAt(e, f, alpha, nodeNoSeam[i], labels[g], noSeam[g]) != kHard)) ++fixable;
+      }
+    }
+    double labelGain = 0.0;
+    for (int b : touched)
+      if (varCount[b] == count[b]) labelGain += cost(b);
+    const double alphaCost = count[alpha] == 0 ? cost(alpha) : 0.0;
+    K = 1.0 + 2.0 * (touching + labelGain + alphaCost);
+    return fixable > 0 ? HUGE_VAL : seam + labelGain - alphaCost;
+  }
+
+  // --- one expansion --------------------------------------------------------
+
+  /// The variables of the expansion: faces of L_alpha not labelled alpha that may take it.
+  int collectVariables(int alpha) {
+    const ModelLabel& L = model->labels[alpha];
+    int n = 0;
+    for (int i = 0; i < L.size; ++i) {
+      const int f = L.faces[i];
+      if (labels[f] == alpha || !LabelingModel::entryAllowed(L.flags[i], mask[f])) continue;
+      nodeOf[f] = n;
+      nodeFace[n] = f;
+      nodeNoSeam[n] = LabelingModel::entryNoSeam(L.flags[i], mask[f]);
+      ++n;
+      if (varCount[labels[f]]++ == 0) touched.push_back(labels[f]);
+    }
+    return n;
+  }
+
+  void releaseVariables(int n) {
+    for (int i = 0; i < n; ++i) nodeOf[nodeFace[i]] = -1;
+    for (int b : touched) {
+      varCount[b] = 0;
+      auxOf[b] = -1;
+      switched[b] = 0;
+    }
+    touched.clear();
+  }
+
+  /// Pairwise terms of variable i: unary where the neighbour is a constant,
+  /// else E(x_f, x_g) with A = E(0,0), B = E(0,1), C = E(1,0), E(1,1) = 0 as two
+  /// arcs f->g (B, cut when f keeps and g switches) and g->f (C), and A, if
+  /// non-zero, as A(1 - x_f) + (B - A)(1 - x_f) x_g + C x_f (1 - x_g) (or the
+  /// mirror image): max(B, C) >= A by Eq. 8, so every arc stays >= 0. Unlike
+  /// the textbook A + (C-A) x_f + (D-C) x_g + (B+C-A-D)(1-x_f) x_g, this puts no
+  /// t-links on edges inside a region (A = 0), whose K terms (Eq. 4 forbidding
+  /// a split) would otherwise all flow through the source and sink.
+  void addPairwise(int alpha, int i) {
+    const int f = nodeFace[i], b = labels[f];
+    const bool sb = noSeam[f], sa = nodeNoSeam[i];
+    for (int k = model->adjOffset[f]; k < model->adjOffset[f + 1]; ++k) {
+      const SeamEdge& e = model->edges[model->adjEdge[k]];
+      const int g = other(e, f), j = nodeOf[g], lg = labels[g];
+      if (j < 0) {  // g keeps its label: unary terms of f
+        u0[i] += value(costAt(e, f, b, sb, lg, noSeam[g]), e);
+        u1[i] += value(costAt(e, f, alpha, sa, lg, noSeam[g]), e);
+        continue;
+      }
+      if (g < f) continue;  // added from g
+      const double A = value(costAt(e, f, b, sb, lg, noSeam[g]), e);
+      double B = value(costAt(e, f, b, sb, alpha, nodeNoSeam[j]), e);
+      double C = value(costAt(e, f, alpha, sa, lg, noSeam[g]), e);
+      if (A > 0.0 && B >= A) {
+        u0[i] += A;
+        B -= A;
+      } else if (A > 0.0) {
+        u0[j] += A;
+        C -= A;
+      }
+      if (B > 0.0 || C > 0.0) {
+        graph->add_edge(i, j, B, C);
+        ++stats.graphEdges;
+      }
+    }
+  }
+
+  /// Builds the graph over the n variables plus the label-cost nodes (Delong et
+  /// al.) and cuts it; x[i] = 1 where face nodeFace[i] takes alpha.
+  /// An unused alpha's cost h is h * [some x_p = 1]. It needs no node (which
+  /// would be a hub joined to every variable, slow for the max-flow): with x*
+  /// the minimizer of the rest E, the best move is x* if x* != 0 and
+  /// E(x*) + h < E(0), else none, since min over x != 0 of E(x) is E(x*)
+  /// whenever x* != 0. acceptMove() adds h to the change and decides exactly.
+  void cut(int alpha, int n) {
+    int nodes = n;
+    for (int b : touched)
+      if (varCount[b] == count[b] && cost(b) > 0.0) auxOf[b] = nodes++;
+    if (!graph) graph = std::make_unique<FlowGraph>(model->maxLabelSize + 8, 2 * model->maxLabelSize + 8, throwGraphError);
+    graph->reset();
+    graph->add_node(nodes);
+    u0.assign(nodes, 0.0);
+    u1.assign(nodes, 0.0);
+    for (int i = 0; i < n; ++i) {
+      addPairwise(alpha, i);
+      const int b = labels[nodeFace[i]];
+      // Label b vanishes only if all its faces switch: -h y + sum_p h y (1 - x_p), y = 1 <=> vanished.
+      if (auxOf[b] >= 0) {
+        graph->add_edge(i, auxOf[b], cost(b), 0.0);
+        ++stats.graphEdges;
+      }
+    }
+    for (int b : touched)
+      if (auxOf[b] >= 0) u1[auxOf[b]] -= cost(b);
+    for (int i = 0; i < nodes; ++i) {
+      const double m = std::min(u0[i], u1[i]);
+      graph->add_tweights(i, u1[i] - m, u0[i] - m);  // source side = keep (pays u0), sink side = alpha (pays u1)
+    }
+    if (getenv("DUMPN") && nodes > atoi(getenv("DUMPN"))) {
+      static int dumped = 0;
+      if (!dumped++) {
+        FILE* fp = fopen("/tmp/alpha/graph.txt", "w");
+        fprintf(fp, "%d %d\n", nodes, n);
+        for (int i = 0; i < nodes; ++i) fprintf(fp, "%.17g %.17g\n", graph->get_trcap(i) > 0 ? graph->get_trcap(i) : 0.0, graph->get_trcap(i) < 0 ? -graph->get_trcap(i) : 0.0);
+        for (auto a = graph->get_first_arc(); a != graph->get_first_arc() + graph->get_arc_num(); a = graph->get_next_arc(graph->get_next_arc(a))) {
+          int i, j; graph->get_arc_ends(a, i, j);
+          fprintf(fp, "%d %d %.17g %.17g\n", i, j, graph->get_rcap(a), graph->get_rcap(graph->get_next_arc(a)));
+        }
+        fclose(fp);
+        fprintf(stderr, "dumped alpha %d nodes %d K %g\n", alpha, nodes, K);
+      }
+    }
+    graph->maxflow();
+    for (int i = 0; i < n; ++i) x[i] = graph->what_segment(i) == FlowGraph::SINK;
+    ++stats.expansionsRun;
+    stats.graphNodes += nodes;
+  }
+
+  /// Calls visit(e, old, new) once for every edge touching a switching face.
+  template <class Visit>
+  void forEachChangedEdge(int alpha, int n, Visit&& visit) const {
+    for (int i = 0; i < n; ++i) {
+      if (!x[i]) continue;
+      const int f = nodeFace[i];
+      for (int k = model->adjOffset[f]; k < model->adjOffset[f + 1]; ++k) {
+        const SeamEdge& e = model->edges[model->adjEdge[k]];
+        const int g = other(e, f), j = nodeOf[g];
+        const bool gSwitches = j >= 0 && x[j];
+        if (gSwitches && g < f) continue;
+        const PairCost before = costAt(e, f, labels[f], noSeam[f], labels[g], noSeam[g]);
+        const PairCost after = costAt(e, f, alpha, nodeNoSeam[i], gSwitches ? alpha : labels[g],
+                                      gSwitches ? nodeNoSeam[j] : noSeam[g]);
+        visit(e, before, after);
+      }
+    }
+  }
+
+  /// Exact energy change of the cut's move; applies it if the energy strictly falls.
+  int acceptMove(int alpha, int n) {
+    int64_t dh = 0;
+    double ds = 0.0, dl = 0.0;
+    int changed = 0;
+    forEachChangedEdge(alpha, n, [&](const SeamEdge& e, PairCost before, PairCost after) {
+      dh += (after == kHard) - (before == kHard);
+      ds += (after == kSeam ? e.length : 0.0) - (before == kSeam ? e.length : 0.0);
+    });
+    for (int i = 0; i < n; ++i)
+      if (x[i]) {
+        ++changed;
+        ++switched[labels[nodeFace[i]]];
+      }
+    for (int b : touched)
+      if (switched[b] == count[b]) dl -= cost(b);
+    if (changed > 0 && count[alpha] == 0) dl += cost(alpha);
+    if (changed == 0 || !(dh < 0 || (dh == 0 && ds + dl < -eps))) return 0;
+    forEachChangedEdge(alpha, n, [&](const SeamEdge& e, PairCost before, PairCost after) {
+      if (before != after)
+        addBlockCost(e, (after == kHard) - (before == kHard),
+                     (after == kSeam ? e.length : 0.0) - (before == kSeam ? e.length : 0.0));
+    });
+    for (int i = 0; i < n; ++i) {
+      if (!x[i]) continue;
+      const int f = nodeFace[i];
+      removeFromLabel(f, labels[f]);
+      addToLabel(f, alpha);
+      labels[f] = alpha;
+      noSeam[f] = nodeNoSeam[i];
+      blockStamp[model->faceBlock[f]] = stepIndex;
+      for (int k = model->adjOffset[f]; k < model->adjOffset[f + 1]; ++k)
+        blockStamp[model->faceBlock[other(model->edges[model->adjEdge[k]], f)]] = stepIndex;
+    }
+    energy.hard += dh;
+    energy.seam += ds;
+    energy.labelCost += dl;
+    ++stats.improvements;
+    return changed;
+  }
+
+  /// Expansion on alpha; returns the faces that switched (0 if rejected or skipped).
+  int expand(int alpha, bool* skipped) {
+    const int n = collectVariables(alpha);
+    int changed = 0;
+    if (n == 0 || (fineGain(alpha, n) <= eps && options.skipHopeless)) {
+      *skipped = true;
+    } else {
+      cut(alpha, n);
+      changed = acceptMove(alpha, n);
+    }
+    releaseVariables(n);
+    return changed;
+  }
+
+  ExpansionStep step() {
+    if (!initialized) initialize(1);
+    ExpansionStep r;
+    const int nl = numLabels();
+    if (nl == 0) {
+      r.cycleDone = r.converged = true;
+      return r;
+    }
+    const int alpha = order[pos];
+    r.label = alpha;
+    ++stepIndex;
+    if (options.skipHopeless && !dirty(alpha)) {
+      r.skipped = true;
+      ++stats.skippedUnchanged;
+    } else if (options.skipHopeless && coarseGain(alpha) <= eps) {
+      r.skipped = true;
+      ++stats.skippedBound;
+    } else {
+      r.changedFaces = expand(alpha, &r.skipped);
+      r.improved = r.changedFaces > 0;
+      if (r.skipped) ++stats.skippedBound;
+    }
+    if (r.skipped) ++stats.expansionsSkipped;
+    lastTried[alpha] = stepIndex;  // also after success: an alpha-move is optimal among alpha-moves
+    sinceImprovement = r.improved ? 0 : sinceImprovement + 1;
+    if (++pos == nl) {
+      pos = 0;
+      r.cycleDone = true;
+      ++stats.cycles;
+    }
+    r.converged = sinceImprovement >= nl;
+    return r;
+  }
+
+  void run(const Progress& progress) {
+    if (!initialized) initialize(1);
+    const int nl = std::max(1, numLabels());
+    int cycles = 0, sinceReport = 0;
+    for (;;) {
+      progress.checkCancel();
+      const ExpansionStep s = step();
+      if (s.converged || (s.cycleDone && ++cycles >= options.maxCycles)) break;
+      if (++sinceReport >= 64) {
+        sinceReport = 0;
+        progress.report("segmentation", std::min(1.0, (cycles + double(pos) / nl) / std::max(1, options.maxCycles)));
+      }
+    }
+    refreshEnergy();
+    progress.report("segmentation", 1.0);
+  }
+
+  std::vector<int> violatingFaces() const {
+    std::vector<int> faces;
+    if (!initialized) return faces;
+    for (const SeamEdge& e : model->edges)
+      if (currentCost(e) == kHard) faces.insert(faces.end(), {e.f, e.g});
+    std::sort(faces.begin(), faces.end());
+    faces.erase(std::unique(faces.begin(), faces.end()), faces.end());
+    return faces;
+  }
+};
+
+AlphaExpansionSolver::AlphaExpansionSolver(const SegmentationProblem& problem, const AlphaExpansionOptions& options)
+    : AlphaExpansionSolver(prepare(problem), options) {}
+AlphaExpansionSolver::AlphaExpansionSolver(const MrfProblem& problem, const AlphaExpansionOptions& options)
+    : AlphaExpansionSolver(prepare(problem), options) {}
+AlphaExpansionSolver::AlphaExpansionSolver(std::shared_ptr<const Model> model, const AlphaExpansionOptions& options)
+    : impl_(std::make_unique<Impl>(std::move(model), options)) {}
+AlphaExpansionSolver::~AlphaExpansionSolver() = default;
+
+std::shared_ptr<const LabelingModel> AlphaExpansionSolver::prepare(const SegmentationProblem& problem) {
+  return LabelingModel::fromSegmentation(problem, true);
+}
+std::shared_ptr<const LabelingModel> AlphaExpansionSolver::prepare(const MrfProblem& problem) {
+  return LabelingModel::fromMrf(problem, true);
+}
+
+void AlphaExpansionSolver::initializeRandom(uint64_t seed) { impl_->initialize(seed); }
+
+void AlphaExpansionSolver::setLabeling(const std::vector<int>& labels, uint64_t seed) {
+  Impl& s = *impl_;
+  const int nl = s.numLabels();
+  if (static_cast<int>(labels.size()) != s.model->numFaces)
+    throw InputError("labeling has " + std::to_string(labels.size()) + " entries for " +
+                     std::to_string(s.model->numFaces) + " faces");
+  for (int f = 0; f < s.model->numFaces; ++f)
+    if (labels[f] < 0 || labels[f] >= nl || entryOf(s.model->labels[labels[f]], f) < 0)
+      throw InputError("labeling: face " + std::to_string(f) + " is not in its label's candidate set (label " +
+                       std::to_string(labels[f]) + ")");
+  s.order = randomPermutation(nl, seed);
+  std::vector<int> next = labels;
+  s.repair(next, s.mask);
+  s.labels = std::move(next);
+  s.finishLabeling();
+}
+
+ExpansionStep AlphaExpansionSolver::step() { return impl_->step(); }
+void AlphaExpansionSolver::run(const Progress& progress) { impl_->run(progress); }
+
+void AlphaExpansionSolver::setConstraints(const UserConstraints& constraints) {
+  Impl& s = *impl_;
+  std::vector<uint8_t> masks = s.model->faceMasks(constraints);
+  if (s.initialized) {
+    std::vector<int> next = s.labels;
+    s.repair(next, masks);  // throws before anything changed
+    s.labels = std::move(next);
+  }
+  s.mask = std::move(masks);
+  s.problem.constraints = constraints;
+  if (s.initialized) {
+    s.refreshNoSeam();
+    s.rebuild();
+  }
+}
+
+void AlphaExpansionSolver::setLambda(double lambda) {
+  if (!(lambda >= 0.0)) throw InputError("lambda must be >= 0 (got " + std::to_string(lambda) + ")");
+  Impl& s = *impl_;
+  s.problem.lambda = lambda;
+  s.updateScale();
+  if (s.initialized) s.rebuild();
+}
+
+const std::vector<int>& AlphaExpansionSolver::labels() const { return impl_->labels; }
+Energy AlphaExpansionSolver::energy() const { return impl_->energy; }
+const ExpansionStats& AlphaExpansionSolver::stats() const { return impl_->stats; }
+const SegmentationProblem& AlphaExpansionSolver::problem() const { return impl_->problem; }
+std::vector<int> AlphaExpansionSolver::violatingFaces() const { return impl_->violatingFaces(); }
+
+Energy evaluateEnergy(const SegmentationProblem& problem, const std::vector<int>& labels) {
+  const auto model = LabelingModel::fromSegmentation(problem, false);
+  return model->evaluate(model->faceMasks(problem.constraints), problem.lambda, problem.shell, labels);
+}
+
+SegmentResult segment(const SegmentationProblem& problem, const SegmentOptions& options, const Progress& progress) {
+  return segment(AlphaExpansionSolver::prepare(problem), options, progress);
+}
+
+SegmentResult segment(const std::shared_ptr<const AlphaExpansionSolver::Model>& model, const SegmentOptions& options,
+                      const Progress& progress) {
+  const int restarts = std::max(1, options.restarts);
+  const int hw = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  const int threads = std::min(restarts, options.threads > 0 ? options.threads : hw);
+  std::vector<SegmentResult> results(restarts);
+  std::vector<std::exception_ptr> errors(restarts);
+  std::atomic<int> next{0}, done{0};
+  Progress inner;  // with several restarts, progress is reported per finished restart
+  inner.cancel = progress.cancel;
+  const Progress& runProgress = restarts == 1 ? progress : inner;
+  const auto work = [&] {
+    for (int r; (r = next++) < restarts;) {
+      try {
+        AlphaExpansionSolver solver(model, options.expansion);
+        solver.initializeRandom(splitmix64(options.seed + splitmix64(static_cast<uint64_t>(r) + 1)));
+        solver.run(runProgress);
+        results[r] = {solver.labels(), solver.energy(), r, solver.stats()};
+      } catch (...) {
+        errors[r] = std::current_exception();
+      }
+      if (restarts > 1) progress.report("segmentation", double(++done) / restarts);
+    }
+  };
+  std::vector<std::thread> pool;
+  for (int t = 1; t < threads; ++t) pool.emplace_back(work);
+  work();
+  for (std::thread& t : pool) t.join();
+  for (const std::exception_ptr& e : errors)
+    if (e) std::rethrow_exception(e);
+  int best = 0;
+  for (int r = 1; r < restarts; ++r)
+    if (results[r].energy < results[best].energy) best = r;  // ties keep the lower index
+  return results[best];
+}
+
+}  // namespace parting

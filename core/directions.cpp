@@ -1,0 +1,156 @@
+#include "core/directions.h"
+
+#include "core/errors.h"
+#include "core/projection.h"
+
+#include <tbb/blocked_range.h>
+#include <tbb/enumerable_thread_specific.h>
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <numeric>
+#include <string>
+
+namespace parting {
+
+std::vector<Vec3> sampleDirections(int count) {
+  std::vector<Vec3> dirs;
+  if (count <= 0) return dirs;
+  dirs.reserve(count);
+  // Spherical Fibonacci lattice: equal-area bands in z (Archimedes), longitudes
+  // advancing by the golden angle, so no two samples line up.
+  const double goldenAngle = M_PI * (3.0 - std::sqrt(5.0));
+  for (int i = 0; i < count; ++i) {
+    const double z = 1.0 - (2.0 * i + 1.0) / count;
+    const double r = std::sqrt(std::max(0.0, 1.0 - z * z));
+    const double phi = goldenAngle * i;
+    dirs.emplace_back(r * std::cos(phi), r * std::sin(phi), z);
+    dirs.back().normalize();
+  }
+  return dirs;
+}
+
+namespace {
+
+// Indices of the k directions nearest to dirs[i] (largest dot product), i excluded.
+// Brute force: the direction count is in the hundreds, not the face count.
+std::vector<int> nearestDirections(const std::vector<Vec3>& dirs, int i, int k, std::vector<int>& order) {
+  order.resize(dirs.size());
+  std::iota(order.begin(), order.end(), 0);
+  order.erase(order.begin() + i);
+  k = std::min<int>(k, static_cast<int>(order.size()));
+  auto closer = [&](int a, int b) {
+    const double da = dirs[i].dot(dirs[a]), db = dirs[i].dot(dirs[b]);
+    return da != db ? da > db : a < b;
+  };
+  std::partial_sort(order.begin(), order.begin() + k, order.end(), closer);
+  return std::vector<int>(order.begin(), order.begin() + k);
+}
+
+// A local maximum beats every neighbour; an equal score counts as a win only
+// against a higher index, so a plateau has exactly one maximum.
+bool isLocalMaximum(const std::vector<double>& score, int i, const std::vector<int>& neighbors) {
+  for (int j : neighbors)
+    if (score[j] > score[i] || (score[j] == score[i] && j < i)) return false;
+  return true;
+}
+
+}  // namespace
+
+std::vector<Vec3> refineDirections(const std::vector<Vec3>& dirs, const std::vector<double>& score,
+                                   const DirectionOptions& options) {
+  if (score.size() != dirs.size())
+    throw InputError("refineDirections: " + std::to_string(score.size()) + " scores for " +
+                     std::to_string(dirs.size()) + " directions");
+  std::vector<Vec3> out = dirs;
+  const int n = static_cast<int>(dirs.size());
+  if (n < 2 || options.refineMaxima <= 0 || options.refineSamples <= 0) return out;
+
+  std::vector<int> maxima, scratch;
+  for (int i = 0; i < n; ++i)
+    if (isLocalMaximum(score, i, nearestDirections(dirs, i, options.neighbors, scratch))) maxima.push_back(i);
+  std::sort(maxima.begin(), maxima.end(), [&](int a, int b) { return score[a] != score[b] ? score[a] > score[b] : a < b; });
+  if (static_cast<int>(maxima.size()) > options.refineMaxima) maxima.resize(options.refineMaxima);
+
+  // Sec 4.3: sample a small cap around each maximum. The ring radius is tied to
+  // the mean spacing of the current samples so new directions fall between them.
+  const double spacing = std::sqrt(4.0 * M_PI / n);
+  const double rho = options.refineRadius * spacing;
+  for (int m : maxima) {
+    const ProjectionFrame frame = makeFrame(dirs[m]);
+    for (int s = 0; s < options.refineSamples; ++s) {
+      const double t = 2.0 * M_PI * s / options.refineSamples;
+      const Vec3 p = std::cos(rho) * frame.d + std::sin(rho) * (std::cos(t) * frame.u + std::sin(t) * frame.v);
+      out.push_back(p.normalized());
+    }
+  }
+  return out;
+}
+
+namespace {
+
+// Per-thread buffers for one direction's component search, reused across directions.
+struct ComponentScratch {
+  std::vector<char> front;
+  std::vector<int> stamp;  // direction index + 1 of the last visit; avoids clearing
+  std::vector<int> stack;
+};
+
+double largestComponentArea(const TriMesh& mesh, const MeshTopology& topo, const std::vector<double>& areas,
+                            const std::vector<Vec3>& normals, const Vec3& d, int tag, ComponentScratch& s) {
+  const int nf = mesh.numFaces();
+  // A score, not a constraint: the plain sign of d.n is accurate enough here
+  // (buildCandidateSets decides (C1) exactly).
+  for (int f = 0; f < nf; ++f) s.front[f] = d.dot(normals[f]) >= 0.0;
+  double best = 0.0;
+  for (int seed = 0; seed < nf; ++seed) {
+    if (!s.front[seed] || s.stamp[seed] == tag) continue;
+    double area = 0.0;
+    s.stamp[seed] = tag;
+    s.stack.push_back(seed);
+    while (!s.stack.empty()) {
+      const int f = s.stack.back();
+      s.stack.pop_back();
+      area += areas[f];
+      for (int g : topo.faceNeighbors[f])
+        if (g >= 0 && s.front[g] && s.stamp[g] != tag) {
+          s.stamp[g] = tag;
+          s.stack.push_back(g);
+        }
+    }
+    best = std::max(best, area);
+  }
+  return best;
+}
+
+}  // namespace
+
+std::vector<double> largestFrontComponentArea(const TriMesh& mesh, const MeshTopology& topo,
+                                              const std::vector<double>& areas, const std::vector<Vec3>& normals,
+                                              const std::vector<Vec3>& dirs, const Progress& progress) {
+  const int nf = mesh.numFaces();
+  if (static_cast<int>(areas.size()) != nf || static_cast<int>(normals.size()) != nf)
+    throw InputError("largestFrontComponentArea: per-face arrays do not match the mesh's " + std::to_string(nf) +
+                     " faces");
+  std::vector<double> score(dirs.size(), 0.0);
+  tbb::enumerable_thread_specific<ComponentScratch> scratch([nf] {
+    ComponentScratch s;
+    s.front.resize(nf);
+    s.stamp.assign(nf, 0);
+    return s;
+  });
+  std::atomic<int> done{0};
+  tbb::parallel_for(tbb::blocked_range<size_t>(0, dirs.size(), 1), [&](const tbb::blocked_range<size_t>& r) {
+    ComponentScratch& s = scratch.local();
+    for (size_t i = r.begin(); i != r.end(); ++i) {
+      progress.checkCancel();
+      score[i] = largestComponentArea(mesh, topo, areas, normals, dirs[i], static_cast<int>(i) + 1, s);
+      progress.report("direction scores", double(++done) / dirs.size());
+    }
+  });
+  return score;
+}
+
+}  // namespace parting

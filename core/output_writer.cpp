@@ -1,0 +1,207 @@
+// writeOutputDirectory (core/pipeline.h): the files of `parting segment`.
+#include "core/check.h"
+#include "core/pipeline.h"
+#include "core/projection.h"
+
+#include <nlohmann/json.hpp>
+
+#include <Eigen/Eigenvalues>
+
+#include <cstdio>
+#include <filesystem>
+#include <set>
+#include <sstream>
+#include <unistd.h>
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+namespace parting {
+
+namespace {
+
+json vec(const Vec3& v) { return json::array({v.x(), v.y(), v.z()}); }
+
+std::string partName(int id, const char* ext) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "part_%02d.%s", id, ext);
+  return buf;
+}
+
+/// The faces of `mesh` whose part is `part`, with vertices re-indexed.
+TriMesh extractPartMesh(const TriMesh& mesh, const std::vector<int>& facePart, int part) {
+  TriMesh out;
+  std::vector<int> remap(mesh.V.size(), -1);
+  for (int f = 0; f < mesh.numFaces(); ++f) {
+    if (facePart[f] != part) continue;
+    Face t;
+    for (int k = 0; k < 3; ++k) {
+      int& r = remap[mesh.F[f][k]];
+      if (r < 0) {
+        r = out.numVertices();
+        out.V.push_back(mesh.V[mesh.F[f][k]]);
+      }
+      t[k] = r;
+    }
+    out.F.push_back(t);
+  }
+  return out;
+}
+
+/// Fabrication frame of a part: Z along d, X/Y the principal axes of the
+/// projected vertices (Sec 4.2), and the part's extent in it.
+json partFrame(const TriMesh& part, const Vec3& d) {
+  const ProjectionFrame f = makeFrame(d);
+  Eigen::Vector2d mean = Eigen::Vector2d::Zero();
+  for (const Vec3& p : part.V) mean += f.project(p);
+  mean /= std::max<size_t>(1, part.V.size());
+  Eigen::Matrix2d cov = Eigen::Matrix2d::Zero();
+  for (const Vec3& p : part.V) {
+    const Eigen::Vector2d q = f.project(p) - mean;
+    cov += q * q.transpose();
+  }
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eig(cov);
+  const Eigen::Vector2d a = eig.eigenvectors().col(1);  // largest variance
+  const Vec3 x = (a.x() * f.u + a.y() * f.v).normalized();
+  const Vec3 y = d.cross(x);
+  Vec3 lo = Vec3::Constant(1e300), hi = Vec3::Constant(-1e300);
+  for (const Vec3& p : part.V) {
+    const Vec3 q(x.dot(p), y.dot(p), d.dot(p));
+    lo = lo.cwiseMin(q);
+    hi = hi.cwiseMax(q);
+  }
+  return {{"x", vec(x)}, {"y", vec(y)}, {"z", vec(d)}, {"extent", vec(part.V.empty() ? Vec3::Zero() : Vec3(hi - lo))}};
+}
+
+double seamLength(const PreparedMesh& mesh, const std::vector<int>& facePart) {
+  double length = 0.0;
+  for (int e = 0; e < mesh.topology.numEdges(); ++e) {
+    const auto& ef = mesh.topology.edgeFaces[e];
+    if (ef[1] < 0 || facePart[ef[0]] == facePart[ef[1]]) continue;
+    const auto& ev = mesh.topology.edgeVertices[e];
+    length += (mesh.loaded.mesh.V[ev[0]] - mesh.loaded.mesh.V[ev[1]]).norm();
+  }
+  return length;
+}
+
+json parametersJson(const PipelineOptions& o) {
+  return {{"gamma", o.gamma},
+          {"lambda", o.lambda},
+          {"directions", o.directions},
+          {"refine_directions", o.refineDirections},
+          {"restarts", o.restarts},
+          {"seed", o.seed},
+          {"threads", o.threads},
+          {"shell", o.shell},
+          {"build_volume", o.buildVolume ? vec(*o.buildVolume) : json(nullptr)},
+          {"arap_iterations", o.arapIterations},
+          {"deform", o.deform}};
+}
+
+json totalsJson(const PreparedMesh& mesh, const PipelineResult& r, double hausdorff) {
+  const DeformedResult& d = r.deformed;
+  const double diag = boundingBoxDiagonal(mesh.loaded.mesh);
+  double meanDisp = 0.0, maxDisp = 0.0;
+  for (const Vec3& v : d.vertexDisplacement) {
+    meanDisp += v.norm();
+    maxDisp = std::max(maxDisp, v.norm());
+  }
+  meanDisp /= std::max<size_t>(1, d.vertexDisplacement.size());
+  std::set<int> labels(r.segmentation.labels.begin(), r.segmentation.labels.end());
+  return {{"parts", d.parts.size()},
+          {"labels_used", labels.size()},
+          {"candidate_sets", r.sets.size()},
+          {"directions_sampled", r.directions.size()},
+          {"seam_length", seamLength(mesh, d.facePart)},
+          {"energy", r.segmentation.energy.finite()},
+          {"energy_without_label_costs", r.segmentation.energy.seam},
+          {"best_restart", r.segmentation.bestRestart},
+          {"arap_residual", d.arapResidual},
+          {"faces_violating_c1_before_deformation", d.violatingBefore},
+          {"faces_violating_c1_after_deformation", d.violatingAfterArap},
+          {"faces_remeshed", d.remeshedFaces},
+          {"mean_displacement", diag > 0 ? meanDisp / diag : 0.0},
+          {"max_displacement", diag > 0 ? maxDisp / diag : 0.0},
+          {"hausdorff", hausdorff},
+          {"deviation_units", "fractions of the input bounding-box diagonal"},
+          {"failures", d.failures}};
+}
+
+void writeFiles(const fs::path& dir, const PreparedMesh& mesh, const PipelineResult& r) {
+  const DeformedResult& d = r.deformed;
+  json parts = json::array();
+  for (int id = 0; id < static_cast<int>(d.parts.size()); ++id) {
+    const TriMesh part = extractPartMesh(d.deformed, d.deformedFacePart, id);
+    writeObj((dir / partName(id, "obj")).string(), part);
+    writeStl((dir / partName(id, "stl")).string(), part);
+    double area = 0.0;
+    for (int f = 0; f < part.numFaces(); ++f) area += faceArea(part, f);
+    const json frame = partFrame(part, d.parts[id].direction);
+    parts.push_back({{"id", id},
+                     {"label", d.parts[id].label},
+                     {"direction", vec(d.parts[id].direction)},
+                     {"faces", part.numFaces()},
+                     {"input_faces", d.parts[id].faces.size()},
+                     {"area", area},
+                     {"extent", frame["extent"]},
+                     {"frame", frame},
+                     {"file", partName(id, "obj")},
+                     {"stl", partName(id, "stl")}});
+  }
+  writeObj((dir / "deformed.obj").string(), d.deformed);
+
+  std::ostringstream labels;
+  for (int p : inputTriangleParts(mesh, d.facePart)) labels << p << '\n';
+  writeTextFile((dir / "labels.txt").string(), labels.str());
+
+  const double hausdorff = hausdorffDistance(d.deformed, mesh.loaded.mesh, 100000) /
+                           std::max(1e-300, boundingBoxDiagonal(mesh.loaded.mesh));
+  json timings = json::object();
+  for (const auto& [name, seconds] : r.times.stages) timings[name] = seconds;
+  const auto box = boundingBox(mesh.loaded.mesh);
+  const json result = {
+      {"format", "parting-result"},
+      {"version", 1},
+      {"input",
+       {{"path", mesh.loaded.path},
+        {"triangles", mesh.loaded.inputTriangles},
+        {"faces_used", mesh.loaded.mesh.numFaces()},
+        {"vertices", mesh.loaded.mesh.numVertices()},
+        {"components", mesh.loaded.components},
+        {"boundary_edges", mesh.loaded.boundaryEdges},
+        {"bbox_min", vec(box[0])},
+        {"bbox_max", vec(box[1])},
+        {"warnings", mesh.loaded.warnings}}},
+      {"parameters", parametersJson(r.options)},
+      {"parts", parts},
+      {"totals", totalsJson(mesh, r, hausdorff)},
+      {"timings", timings},
+      {"units", "input model units; directions are unit vectors in the input frame"}};
+  writeTextFile((dir / "result.json").string(), result.dump(2) + "\n");
+}
+
+}  // namespace
+
+void writeOutputDirectory(const std::string& dirName, const PreparedMesh& mesh, const PipelineResult& result,
+                          bool writeInputCopy) {
+  const fs::path dir = fs::absolute(dirName);
+  const fs::path tmp = dir.string() + ".tmp-" + std::to_string(::getpid());
+  std::error_code ec;
+  fs::remove_all(tmp, ec);
+  fs::create_directories(tmp, ec);
+  if (ec) throw InputError(dirName, "cannot create output directory: " + ec.message());
+  try {
+    writeFiles(tmp, mesh, result);
+    if (writeInputCopy) writeObj((tmp / "input.obj").string(), mesh.loaded.mesh);
+  } catch (...) {
+    fs::remove_all(tmp, ec);
+    throw;
+  }
+  // Swap in the complete directory; an older result is removed only now.
+  const fs::path old = dir.string() + ".old-" + std::to_string(::getpid());
+  if (fs::exists(dir)) fs::rename(dir, old);
+  fs::rename(tmp, dir);
+  fs::remove_all(old, ec);
+}
+
+}  // namespace parting

@@ -1,0 +1,222 @@
+#include "core/pipeline.h"
+
+#include "core/arap_deform.h"
+#include "core/build_volume.h"
+#include "core/directions.h"
+#include "core/height_field_remesh.h"
+#include "core/occlusion.h"
+
+#include <algorithm>
+#include <chrono>
+#include <sstream>
+
+namespace parting {
+
+namespace {
+
+class StageTimer {
+ public:
+  StageTimer(StageTimes* times, std::string name) : times_(times), name_(std::move(name)) {}
+  ~StageTimer() {
+    if (times_) times_->add(name_, std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count());
+  }
+
+ private:
+  StageTimes* times_;
+  std::string name_;
+  std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
+};
+
+std::string describeFaces(const PreparedMesh& mesh, const std::vector<int>& faces) {
+  std::ostringstream out;
+  out << faces.size() << " faces";
+  if (!faces.empty()) {
+    const Face& t = mesh.loaded.mesh.F[faces.front()];
+    const Vec3 c = (mesh.loaded.mesh.V[t[0]] + mesh.loaded.mesh.V[t[1]] + mesh.loaded.mesh.V[t[2]]) / 3.0;
+    out << ", first face " << faces.front() << " at (" << c.x() << ", " << c.y() << ", " << c.z() << ")";
+  }
+  return out.str();
+}
+
+}  // namespace
+
+PreparedMesh prepareMesh(LoadedMesh loaded) {
+  PreparedMesh p;
+  p.toUnit = unitCubeTransform(loaded.mesh);
+  p.unit = transformed(loaded.mesh, p.toUnit);
+  p.topology = buildTopology(p.unit);
+  p.normals = faceNormals(p.unit);
+  p.areas = faceAreas(p.unit);
+  p.loaded = std::move(loaded);
+  return p;
+}
+
+UserConstraints constraintsForPreparedMesh(const PreparedMesh& mesh, const UserConstraints& in) {
+  const int nf = mesh.unit.numFaces();
+  if (in.empty()) {
+    UserConstraints out;
+    out.resize(nf);
+    return out;
+  }
+  if (static_cast<int>(in.noSeam.size()) == nf && mesh.loaded.inputTriangles == nf) return in;
+  UserConstraints out;
+  out.resize(nf);
+  for (int i = 0; i < mesh.loaded.inputTriangles && i < static_cast<int>(in.noSeam.size()); ++i) {
+    const int f = mesh.loaded.inputToFace[i];
+    if (f < 0) continue;
+    out.noSeam[f] = in.noSeam[i];
+    out.noDeform[f] = in.noDeform[i];
+  }
+  return out;
+}
+
+std::vector<int> inputTriangleParts(const PreparedMesh& mesh, const std::vector<int>& facePart) {
+  const int n = mesh.loaded.inputTriangles;
+  std::vector<int> parts(n, -1);
+  for (int i = 0; i < n; ++i)
+    if (mesh.loaded.inputToFace[i] >= 0) parts[i] = facePart[mesh.loaded.inputToFace[i]];
+  int last = -1;
+  for (int i = 0; i < n; ++i) {
+    if (parts[i] >= 0)
+      last = parts[i];
+    else
+      parts[i] = last;
+  }
+  int next = 0;
+  for (int i = n - 1; i >= 0; --i) {
+    if (parts[i] >= 0)
+      next = parts[i];
+    else
+      parts[i] = next;
+  }
+  return parts;
+}
+
+std::vector<Vec3> computeDirections(const PreparedMesh& mesh, const PipelineOptions& options,
+                                    const Progress& progress) {
+  progress.report("directions", 0.0);
+  std::vector<Vec3> dirs = sampleDirections(options.directions);
+  if (options.refineDirections) {
+    const std::vector<double> score = largestFrontComponentArea(mesh.unit, mesh.topology, mesh.areas, mesh.normals, dirs);
+    progress.checkCancel();
+    DirectionOptions dopt;
+    dopt.count = options.directions;
+    dirs = refineDirections(dirs, score, dopt);
+  }
+  progress.report("directions", 1.0);
+  return dirs;
+}
+
+std::vector<CandidateSet> computeCandidateSets(const PreparedMesh& mesh, const std::vector<Vec3>& directions,
+                                               const PipelineOptions& options, const Progress& progress,
+                                               StageTimes* times) {
+  std::vector<CandidateSet> sets;
+  {
+    const StageTimer timer(times, "candidate sets");
+    FaceSetOptions fopt;
+    fopt.gamma = options.gamma;
+    sets = buildCandidateSets(mesh.unit, mesh.topology, directions, fopt, progress);
+  }
+  if (options.buildVolume) {
+    const StageTimer timer(times, "build volume");
+    progress.report("build volume", 0.0);
+    BuildVolumeOptions bopt;
+    bopt.size = *options.buildVolume * mesh.toUnit.scale;  // model units -> unit cube
+    sets = trimToBuildVolume(mesh.unit, mesh.topology, std::move(sets), bopt);
+    progress.report("build volume", 1.0);
+  }
+  {
+    const StageTimer timer(times, "occlusion");
+    markOccludedFaces(mesh.unit, mesh.topology, sets, OcclusionOptions{}, progress);
+  }
+  return sets;
+}
+
+SegmentationProblem makeProblem(const PreparedMesh& mesh, const std::vector<CandidateSet>& sets,
+                                const UserConstraints& constraints, const PipelineOptions& options) {
+  SegmentationProblem problem;
+  problem.mesh = &mesh.unit;
+  problem.topology = &mesh.topology;
+  problem.sets = &sets;
+  problem.constraints = constraints;
+  problem.lambda = options.lambda;
+  problem.shell = options.shell;
+  return problem;
+}
+
+DeformedResult deformAndRemesh(const PreparedMesh& mesh, const std::vector<CandidateSet>& sets,
+                               const std::vector<int>& labels, const UserConstraints& constraints,
+                               const PipelineOptions& options, const Progress& progress, StageTimes* times) {
+  DeformedResult out;
+  out.parts = extractParts(mesh.topology, labels, sets, &out.facePart);
+  std::vector<Vec3> directions;
+  for (const Part& p : out.parts) directions.push_back(p.direction);
+
+  std::vector<Vec3> V = mesh.unit.V;
+  {
+    const StageTimer timer(times, "deformation");
+    progress.report("deformation", 0.0);
+    if (options.deform && options.arapIterations > 0) {
+      ArapOptions aopt;
+      aopt.iterations = options.arapIterations;
+      ArapResult arap = deformParts(mesh.unit, mesh.topology, out.facePart, directions, constraints.noDeform, aopt, progress);
+      out.arapResidual = arap.residual;
+      out.violatingBefore = arap.violatingBefore;
+      out.violatingAfterArap = arap.violatingAfter;
+      V = std::move(arap.V);
+    } else {
+      for (int f = 0; f < mesh.unit.numFaces(); ++f)
+        out.violatingBefore += directions[out.facePart[f]].dot(faceAreaVector(mesh.unit, f)) < 0.0;
+      out.violatingAfterArap = out.violatingBefore;
+    }
+    progress.report("deformation", 1.0);
+  }
+  out.vertexDisplacement.resize(V.size());
+  for (size_t i = 0; i < V.size(); ++i) out.vertexDisplacement[i] = (V[i] - mesh.unit.V[i]) / mesh.toUnit.scale;
+
+  {
+    const StageTimer timer(times, "remeshing");
+    progress.report("remeshing", 0.0);
+    TriMesh deformedUnit{V, mesh.unit.F};
+    RemeshResult remesh = remeshHeightField(deformedUnit, mesh.topology, out.facePart, directions, RemeshOptions{});
+    out.remeshedFaces = remesh.removedFaces;
+    out.failures = std::move(remesh.failures);
+    out.deformed = transformed(remesh.mesh, mesh.toUnit, /*inverse=*/true);
+    out.deformedFacePart = std::move(remesh.facePart);
+    progress.report("remeshing", 1.0);
+  }
+  return out;
+}
+
+PipelineResult runPipeline(const PreparedMesh& mesh, const UserConstraints& constraints,
+                           const PipelineOptions& options, const Progress& progress) {
+  PipelineResult r;
+  r.options = options;
+  {
+    const StageTimer timer(&r.times, "directions");
+    r.directions = computeDirections(mesh, options, progress);
+  }
+  r.sets = computeCandidateSets(mesh, r.directions, options, progress, &r.times);
+  {
+    const StageTimer timer(&r.times, "segmentation");
+    SegmentOptions sopt;
+    sopt.restarts = options.restarts;
+    sopt.seed = options.seed;
+    sopt.threads = options.threads;
+    r.segmentation = segment(makeProblem(mesh, r.sets, constraints, options), sopt, progress);
+  }
+  if (r.segmentation.energy.hard > 0) {
+    // Notes: a labeling with a hard term left is never emitted.
+    AlphaExpansionSolver probe(makeProblem(mesh, r.sets, constraints, options));
+    probe.setLabeling(r.segmentation.labels, options.seed);
+    const std::vector<int> faces = probe.violatingFaces();
+    throw InfeasibleError("the constraints cannot all be met: " + std::to_string(r.segmentation.energy.hard) +
+                              " hard terms remain (" + describeFaces(mesh, faces) +
+                              "); relax the no-seam / no-deformation regions or the build volume",
+                          faces);
+  }
+  r.deformed = deformAndRemesh(mesh, r.sets, r.segmentation.labels, constraints, options, progress, &r.times);
+  return r;
+}
+
+}  // namespace parting

@@ -1,0 +1,119 @@
+// The whole method as named stages (data flows one way):
+//   LoadedMesh -> PreparedMesh -> directions -> candidate sets -> labeling -> parts + deformation -> output
+// `parting segment` runs them in order (runPipeline); the editor's worker runs
+// them one by one and recomputes only the stages downstream of what changed
+// (gamma/directions/build volume -> sets; constraints/lambda -> labeling only).
+#pragma once
+
+#include "core/alpha_expansion.h"
+#include "core/constraints.h"
+#include "core/face_sets.h"
+#include "core/mesh.h"
+#include "core/mesh_io.h"
+#include "core/mesh_topology.h"
+#include "core/parts.h"
+#include "core/progress.h"
+
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace parting {
+
+/// Every parameter of a run, with the paper's defaults (Sec 8.1). The CLI and
+/// the editor's panel edit this same struct.
+struct PipelineOptions {
+  double gamma = 0.05;          ///< Sec 4.1: max projected area of an absorbed complement component, unit-cube units
+  double lambda = 1000.0;       ///< Eq. 5: cost per label used
+  int directions = 600;         ///< Sec 4: uniformly sampled directions (adaptive refinement adds a few more)
+  bool refineDirections = true; ///< Sec 4.3: adaptive refinement around maxima of the largest component area
+  int restarts = 20;            ///< Sec 5.2: runs with random label orders; the lowest energy wins
+  uint64_t seed = 1;            ///< seeds the label orders; same seed and input give the same labels
+  int threads = 0;              ///< worker threads; 0 = all cores
+  bool shell = true;            ///< enforce the shell constraint (C3, Eq. 4)
+  std::optional<Vec3> buildVolume;  ///< (C4) cuboid X, Y, Z in input units; none = unlimited
+  int arapIterations = 10;      ///< Sec 6/7: ARAP iterations
+  bool deform = true;           ///< run ARAP before remeshing; false = remesh only (Fig. 8's artifacts)
+};
+
+/// The input in the unit cube (Sec 8.1) with everything later stages share.
+struct PreparedMesh {
+  LoadedMesh loaded;            ///< as read, input coordinates
+  UnitTransform toUnit;         ///< input -> unit cube
+  TriMesh unit;                 ///< the mesh in the unit cube
+  MeshTopology topology;
+  std::vector<Vec3> normals;    ///< unit face normals (unit-cube frame)
+  std::vector<double> areas;    ///< face areas (unit-cube units)
+};
+
+PreparedMesh prepareMesh(LoadedMesh loaded);
+
+/// Maps constraint masks given per *input* triangle (the file's order, the
+/// format of --constraints) to the prepared mesh's faces (degenerate faces
+/// dropped). Masks already of the prepared size are returned unchanged.
+UserConstraints constraintsForPreparedMesh(const PreparedMesh& mesh, const UserConstraints& perInputTriangle);
+
+/// Per input triangle, the part of the prepared face it maps to; a dropped
+/// (zero-area) triangle takes the part of the nearest kept triangle in file
+/// order, so labels.txt always has one valid part id per input triangle.
+std::vector<int> inputTriangleParts(const PreparedMesh& mesh, const std::vector<int>& facePart);
+
+/// Timings in seconds, one per stage, in the order they ran.
+struct StageTimes {
+  std::vector<std::pair<std::string, double>> stages;
+  void add(const std::string& name, double seconds) { stages.emplace_back(name, seconds); }
+};
+
+/// Sec 4 + 4.3: uniform directions plus adaptive refinement.
+std::vector<Vec3> computeDirections(const PreparedMesh& mesh, const PipelineOptions& options,
+                                    const Progress& progress = {});
+
+/// Sec 4, 4.1, 4.2, 5: candidate sets with gamma relaxation, build-volume
+/// trimming and occlusion marking. The labels of the segmentation.
+std::vector<CandidateSet> computeCandidateSets(const PreparedMesh& mesh, const std::vector<Vec3>& directions,
+                                               const PipelineOptions& options, const Progress& progress = {},
+                                               StageTimes* times = nullptr);
+
+/// The labeling problem for the given sets and constraints.
+SegmentationProblem makeProblem(const PreparedMesh& mesh, const std::vector<CandidateSet>& sets,
+                                const UserConstraints& constraints, const PipelineOptions& options);
+
+/// Parts of a labeling after deformation (Sec 6) and remeshing (Sec 6.4).
+struct DeformedResult {
+  std::vector<Part> parts;          ///< faces index the *input-order* mesh (before remeshing)
+  std::vector<int> facePart;        ///< per face of the prepared mesh
+  TriMesh deformed;                 ///< remeshed result, INPUT coordinates
+  std::vector<int> deformedFacePart;///< per face of `deformed`
+  std::vector<Vec3> vertexDisplacement;  ///< per vertex of the prepared mesh: ARAP displacement (input units)
+  double arapResidual = 0.0;        ///< Eq. 13 (unit-cube units)
+  int violatingBefore = 0, violatingAfterArap = 0, remeshedFaces = 0;
+  std::vector<std::string> failures;  ///< constraints that could not be met, with where and why
+};
+
+DeformedResult deformAndRemesh(const PreparedMesh& mesh, const std::vector<CandidateSet>& sets,
+                               const std::vector<int>& labels, const UserConstraints& constraints,
+                               const PipelineOptions& options, const Progress& progress = {},
+                               StageTimes* times = nullptr);
+
+/// Everything a full run produces.
+struct PipelineResult {
+  PipelineOptions options;
+  std::vector<Vec3> directions;
+  std::vector<CandidateSet> sets;
+  SegmentResult segmentation;
+  DeformedResult deformed;
+  StageTimes times;
+};
+
+/// Runs every stage on a prepared mesh.
+PipelineResult runPipeline(const PreparedMesh& mesh, const UserConstraints& constraints,
+                           const PipelineOptions& options, const Progress& progress = {});
+
+/// Writes result.json, labels.txt, deformed.obj, part_NN.obj/.stl into `dir`,
+/// first into a sibling temporary directory that is renamed when complete.
+/// With `writeInputCopy`, also input.obj: the input as processed (for the
+/// built-in model, which has no file, so that `parting check` has an input).
+void writeOutputDirectory(const std::string& dir, const PreparedMesh& mesh, const PipelineResult& result,
+                          bool writeInputCopy = false);
+
+}  // namespace parting

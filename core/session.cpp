@@ -1,0 +1,144 @@
+#include "core/session.h"
+
+#include "core/errors.h"
+#include "core/mesh_io.h"
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+namespace parting {
+namespace {
+
+constexpr const char* kFormat = "parting-session";
+constexpr int kVersion = 1;
+
+template <typename T>
+void readField(const nlohmann::json& j, const char* key, T* value, const std::string& source) {
+  if (!j.contains(key)) return;
+  try {
+    *value = j.at(key).get<T>();
+  } catch (const nlohmann::json::exception&) {
+    throw InputError(source, std::string("session field \"") + key + "\" has the wrong type");
+  }
+}
+
+Vec3 readVec3(const nlohmann::json& j, const std::string& source, const char* what) {
+  if (!j.is_array() || j.size() != 3 || !j[0].is_number() || !j[1].is_number() || !j[2].is_number()) {
+    throw InputError(source, std::string(what) + " must be an array of three numbers");
+  }
+  return {j[0].get<double>(), j[1].get<double>(), j[2].get<double>()};
+}
+
+}  // namespace
+
+nlohmann::json optionsToJson(const PipelineOptions& o) {
+  nlohmann::json j = {{"gamma", o.gamma},
+                      {"lambda", o.lambda},
+                      {"directions", o.directions},
+                      {"refine_directions", o.refineDirections},
+                      {"restarts", o.restarts},
+                      {"seed", o.seed},
+                      {"threads", o.threads},
+                      {"shell", o.shell},
+                      {"arap_iterations", o.arapIterations},
+                      {"deform", o.deform}};
+  if (o.buildVolume) j["build_volume"] = {o.buildVolume->x(), o.buildVolume->y(), o.buildVolume->z()};
+  else j["build_volume"] = nullptr;
+  return j;
+}
+
+PipelineOptions optionsFromJson(const nlohmann::json& j, const std::string& source) {
+  if (!j.is_object()) throw InputError(source, "session \"options\" must be an object");
+  PipelineOptions o;
+  readField(j, "gamma", &o.gamma, source);
+  readField(j, "lambda", &o.lambda, source);
+  readField(j, "directions", &o.directions, source);
+  readField(j, "refine_directions", &o.refineDirections, source);
+  readField(j, "restarts", &o.restarts, source);
+  readField(j, "seed", &o.seed, source);
+  readField(j, "threads", &o.threads, source);
+  readField(j, "shell", &o.shell, source);
+  readField(j, "arap_iterations", &o.arapIterations, source);
+  readField(j, "deform", &o.deform, source);
+  if (j.contains("build_volume") && !j["build_volume"].is_null()) {
+    o.buildVolume = readVec3(j["build_volume"], source, "options.build_volume");
+  }
+  if (!(o.gamma >= 0) || !(o.lambda >= 0) || o.directions < 1 || o.restarts < 1 || o.arapIterations < 0) {
+    throw InputError(source, "session options out of range (gamma, lambda >= 0; directions, restarts >= 1)");
+  }
+  return o;
+}
+
+nlohmann::json sessionToJson(const Session& s) {
+  nlohmann::json directions = nlohmann::json::array();
+  for (const Vec3& d : s.labelDirections) directions.push_back({d.x(), d.y(), d.z()});
+  nlohmann::json constraints = nullptr;
+  if (!s.constraints.noSeam.empty() || !s.constraints.noDeform.empty()) constraints = constraintsToJson(s.constraints);
+  return {{"format", kFormat},      {"version", kVersion},           {"mesh", s.meshPath},
+          {"faces", s.faces},       {"options", optionsToJson(s.options)}, {"constraints", constraints},
+          {"labels", s.labels},     {"label_directions", directions}, {"view", s.view}};
+}
+
+Session sessionFromJson(const nlohmann::json& j, const std::string& source) {
+  if (!j.is_object() || j.value("format", std::string()) != kFormat) {
+    throw InputError(source, "not a parting session (missing \"format\": \"parting-session\")");
+  }
+  if (j.value("version", 0) != kVersion) throw InputError(source, "unsupported session version");
+  Session s;
+  readField(j, "mesh", &s.meshPath, source);
+  readField(j, "faces", &s.faces, source);
+  if (j.contains("options")) s.options = optionsFromJson(j["options"], source);
+  if (j.contains("constraints") && !j["constraints"].is_null()) {
+    s.constraints = constraintsFromJson(j["constraints"], s.faces, source);
+  }
+  readField(j, "labels", &s.labels, source);
+  if (j.contains("label_directions")) {
+    for (const auto& d : j["label_directions"]) s.labelDirections.push_back(readVec3(d, source, "label direction"));
+  }
+  if (!s.labels.empty() && static_cast<int>(s.labels.size()) != s.faces) {
+    throw InputError(source, "session has " + std::to_string(s.labels.size()) + " labels for " +
+                                 std::to_string(s.faces) + " faces");
+  }
+  for (size_t f = 0; f < s.labels.size(); ++f) {
+    if (s.labels[f] < 0 || s.labels[f] >= static_cast<int>(s.labelDirections.size())) {
+      throw InputError(source, "session label of face " + std::to_string(f) + " is out of range");
+    }
+  }
+  if (j.contains("view") && j["view"].is_object()) s.view = j["view"];
+  return s;
+}
+
+Session loadSession(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw InputError(path, "cannot open session file");
+  nlohmann::json j;
+  try {
+    in >> j;
+  } catch (const nlohmann::json::exception& e) {
+    throw InputError(path, std::string("malformed JSON: ") + e.what());
+  }
+  return sessionFromJson(j, path);
+}
+
+void saveSession(const std::string& path, const Session& session) {
+  writeTextFile(path, sessionToJson(session).dump(1) + "\n");
+}
+
+std::string resolveMeshPath(const std::string& sessionPath, const std::string& meshPath) {
+  if (meshPath.empty()) return meshPath;
+  const std::filesystem::path p(meshPath);
+  if (p.is_absolute()) return meshPath;
+  return (std::filesystem::path(sessionPath).parent_path() / p).lexically_normal().string();
+}
+
+bool isSessionFile(const std::string& path) {
+  const std::string ext = std::filesystem::path(path).extension().string();
+  if (ext == ".json") return true;
+  std::ifstream in(path);
+  char head[256] = {};
+  in.read(head, sizeof head - 1);
+  return std::string(head).find(kFormat) != std::string::npos;
+}
+
+}  // namespace parting

@@ -1,0 +1,40 @@
+// Draws a Scene with a Camera into the currently bound framebuffer (a GLFW
+// window's, an OSMesa buffer, or an offscreen GlFramebuffer): the renderer
+// does not know which. GPU copies are cached and re-uploaded only when the
+// scene's version counters change (positions/indices once per mesh, the
+// per-face words when labels or masks change), so frames on a 400k-face
+// mesh cost one draw call plus a few small uploads.
+#pragma once
+
+#include "render/camera.h"
+#include "render/gl_api.h"
+#include "render/scene.h"
+
+#include <memory>
+
+namespace parting {
+
+class Renderer {
+ public:
+  /// Compiles the embedded shaders; `gl` must stay valid and its context current while drawing.
+  explicit Renderer(const GlApi& gl);
+  ~Renderer();
+  Renderer(const Renderer&) = delete;
+  Renderer& operator=(const Renderer&) = delete;
+
+  /// Clears and draws the scene into a width x height viewport of the bound framebuffer.
+  void draw(const Scene& scene, const Camera& camera, int width, int height) { draw(scene, camera, 0, 0, width, height); }
+  /// Same into the viewport at (x, y) (GL's convention: y from the bottom); the
+  /// whole framebuffer is cleared to the background (the editor's panel covers the rest).
+  void draw(const Scene& scene, const Camera& camera, int x, int y, int width, int height);
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+/// Exploded-view offset of a part (Scene::view.explode in 0..1): along its
+/// direction by explode * half the bounding-box diagonal.
+Vec3 explodeOffset(const ScenePart& part, float explode, double diagonal);
+
+}  // namespace parting

@@ -1,0 +1,16 @@
+// ImGui's draw lists (app/editor_imgui_renderer.cpp): 2D positions in
+// display pixels, font-atlas uv, per-vertex colour.
+layout(location = 0) in vec2 aPosition;
+layout(location = 1) in vec2 aUv;
+layout(location = 2) in vec4 aColor;
+
+uniform mat4 uProjection;
+
+out vec2 vUv;
+out vec4 vColor;
+
+void main() {
+  vUv = aUv;
+  vColor = aColor;
+  gl_Position = uProjection * vec4(aPosition, 0.0, 1.0);
+}

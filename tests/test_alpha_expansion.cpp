@@ -1,0 +1,459 @@
+// Alpha-expansion with label costs (Sec 5, Eq. 5-8): known answers on spheres
+// with hand-built candidate sets, properties on random problems, and a
+// comparison with the plain reference implementation in bench/.
+#include "core/alpha_expansion.h"
+
+#include "core/errors.h"
+#include "core/mesh_io.h"
+#include "tests/support.h"
+
+// The reference is not part of parting_core; compile it into this test.
+#include "bench/reference_alpha_expansion.cpp"
+
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <cmath>
+#include <functional>
+#include <random>
+#include <set>
+
+namespace parting {
+namespace {
+
+/// A mesh with its topology and candidate sets, owning what a SegmentationProblem points to.
+struct Scene {
+  TriMesh mesh;
+  MeshTopology topo;
+  std::vector<CandidateSet> sets;
+
+  explicit Scene(TriMesh m) : mesh(std::move(m)), topo(buildTopology(mesh)) {}
+  SegmentationProblem problem(double lambda = 1000.0, bool shell = true) const {
+    SegmentationProblem p;
+    p.mesh = &mesh;
+    p.topology = &topo;
+    p.sets = &sets;
+    p.lambda = lambda;
+    p.shell = shell;
+    return p;
+  }
+  Vec3 centroid(int f) const {
+    return (mesh.V[mesh.F[f][0]] + mesh.V[mesh.F[f][1]] + mesh.V[mesh.F[f][2]]) / 3.0;
+  }
+  /// A set of the faces satisfying `in`, with direction d and no flags.
+  void addSet(const Vec3& d, const std::function<bool(int)>& in) {
+    CandidateSet s;
+    s.direction = d.normalized();
+    for (int f = 0; f < mesh.numFaces(); ++f)
+      if (in(f)) s.faces.push_back(f);
+    s.flags.assign(s.faces.size(), 0);
+    sets.push_back(std::move(s));
+  }
+  /// Sec 4: one set per edge-connected component of the front faces of d.
+  void addFrontComponents(const Vec3& d) {
+    const std::vector<Vec3> normals = faceNormals(mesh);
+    std::vector<char> front(mesh.numFaces());
+    for (int f = 0; f < mesh.numFaces(); ++f) front[f] = normals[f].dot(d) >= 0.0;
+    int count = 0;
+    const std::vector<int> comp = faceComponents(topo, front, &count);
+    for (int c = 0; c < count; ++c) addSet(d, [&](int f) { return comp[f] == c; });
+  }
+};
+
+std::vector<Vec3> axisDirections() {
+  return {Vec3::UnitX(), -Vec3::UnitX(), Vec3::UnitY(), -Vec3::UnitY(), Vec3::UnitZ(), -Vec3::UnitZ()};
+}
+
+std::vector<Vec3> fibonacciDirections(int n) {
+  std::vector<Vec3> d;
+  const double golden = M_PI * (3.0 - std::sqrt(5.0));
+  for (int i = 0; i < n; ++i) {
+    const double z = 1.0 - 2.0 * (i + 0.5) / n, r = std::sqrt(1.0 - z * z);
+    d.emplace_back(r * std::cos(golden * i), r * std::sin(golden * i), z);
+  }
+  return d;
+}
+
+/// A sphere with radial bumps: its front sets have several components and holes.
+TriMesh bumpySphere(int rings, int segments, double amplitude, int seed) {
+  TriMesh m = test::makeSphere(rings, segments);
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> phase(0.0, 2.0 * M_PI);
+  const double p1 = phase(rng), p2 = phase(rng);
+  for (Vec3& v : m.V) {
+    const double theta = std::acos(std::clamp(v.z(), -1.0, 1.0)), phi = std::atan2(v.y(), v.x());
+    v *= 1.0 + amplitude * std::sin(3.0 * theta) * std::cos(4.0 * phi + p1) + 0.5 * amplitude * std::cos(5.0 * phi + p2) * std::sin(theta);
+  }
+  return m;
+}
+
+/// Random problem: front components of random directions plus the six axes,
+/// some entries flagged, a few faces painted no-seam.
+Scene randomScene(int seed) {
+  Scene s(bumpySphere(14, 28, 0.18, seed));
+  std::mt19937 rng(seed * 7 + 1);
+  std::normal_distribution<double> gauss;
+  for (const Vec3& d : axisDirections()) s.addFrontComponents(d);
+  for (int i = 0; i < 14; ++i) s.addFrontComponents(Vec3(gauss(rng), gauss(rng), gauss(rng)).normalized());
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  for (CandidateSet& set : s.sets)
+    for (uint8_t& fl : set.flags) fl = u(rng) < 0.03 ? kOccluded : (u(rng) < 0.03 ? kFlipped : 0);
+  return s;
+}
+
+UserConstraints randomConstraints(const Scene& s, int seed) {
+  UserConstraints c;
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  c.noSeam.assign(s.mesh.numFaces(), 0);
+  c.noDeform.assign(s.mesh.numFaces(), 0);
+  for (int f = 0; f < s.mesh.numFaces(); ++f) {
+    c.noSeam[f] = u(rng) < 0.02;
+    c.noDeform[f] = u(rng) < 0.02;
+  }
+  return c;
+}
+
+int labelsUsed(const std::vector<int>& labels) { return static_cast<int>(std::set<int>(labels.begin(), labels.end()).size()); }
+
+void expectSameEnergy(const Energy& a, const Energy& b) {
+  EXPECT_EQ(a.hard, b.hard);
+  EXPECT_NEAR(a.seam, b.seam, 1e-9 * (1.0 + std::abs(b.seam)));
+  EXPECT_NEAR(a.labelCost, b.labelCost, 1e-9 * (1.0 + b.labelCost));
+}
+
+/// Interior edges whose faces carry different labels.
+std::vector<int> seamEdgeIds(const Scene& s, const std::vector<int>& labels) {
+  std::vector<int> out;
+  for (int e = 0; e < s.topo.numEdges(); ++e)
+    if (!s.topo.isBoundaryEdge(e) && labels[s.topo.edgeFaces[e][0]] != labels[s.topo.edgeFaces[e][1]]) out.push_back(e);
+  return out;
+}
+
+TEST(SeamEdges, Eq2TangentsLieInTheFaceAndPointAwayFromIt) {
+  TriMesh m;
+  m.V = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}};
+  m.F = {{0, 1, 2}, {0, 2, 3}};
+  const std::vector<SeamEdge> edges = seamEdges(m, buildTopology(m));
+  ASSERT_EQ(edges.size(), 1u);
+  const SeamEdge& e = edges[0];
+  EXPECT_NEAR(e.length, std::sqrt(2.0), 1e-15);
+  // Face 0 lies below the diagonal, face 1 above it.
+  const Vec3 down = Vec3(1, -1, 0).normalized(), up = Vec3(-1, 1, 0).normalized();
+  EXPECT_TRUE((e.f == 0 ? e.tf : e.tg).isApprox(up, 1e-14));
+  EXPECT_TRUE((e.f == 0 ? e.tg : e.tf).isApprox(down, 1e-14));
+}
+
+TEST(Energy, HemispheresKnownValues) {
+  Scene s(test::makeSphere(16, 32));
+  s.addSet(Vec3::UnitZ(), [&](int f) { return s.centroid(f).z() > 0; });   // 0: upper
+  s.addSet(-Vec3::UnitZ(), [&](int f) { return s.centroid(f).z() < 0; });  // 1: lower, pointing down
+  s.addSet(Vec3::UnitZ(), [&](int f) { return s.centroid(f).z() < 0; });   // 2: lower, pointing up: interlocks
+  std::vector<int> labels(s.mesh.numFaces());
+  for (int f = 0; f < s.mesh.numFaces(); ++f) labels[f] = s.centroid(f).z() > 0 ? 0 : 1;
+  double equator = 0.0;
+  for (int e : seamEdgeIds(s, labels))
+    equator += (s.mesh.V[s.topo.edgeVertices[e][0]] - s.mesh.V[s.topo.edgeVertices[e][1]]).norm();
+  EXPECT_NEAR(equator, 32 * 2 * std::sin(M_PI / 32), 1e-12);
+  const Energy valid = evaluateEnergy(s.problem(10.0, true), labels);
+  EXPECT_EQ(valid.hard, 0);
+  EXPECT_NEAR(valid.seam, equator, 1e-12);
+  EXPECT_DOUBLE_EQ(valid.labelCost, 20.0);
+  for (int& l : labels) l = l == 1 ? 2 : l;
+  EXPECT_EQ(evaluateEnergy(s.problem(10.0, true), labels).hard, 32) << "Eq. 4 fails on every equator edge";
+  EXPECT_EQ(evaluateEnergy(s.problem(10.0, false), labels).hard, 0) << "without the shell constraint it is fine";
+  labels[0] = 1;  // face 0 (at the north pole) is not in set 1: Eq. 6
+  EXPECT_GE(evaluateEnergy(s.problem(10.0, false), labels).hard, 1);
+}
+
+TEST(AlphaExpansion, SphereWithAxisSetsUsesTwoOppositeHemispheres) {
+  Scene s(test::makeSphere(16, 32));
+  for (const Vec3& d : axisDirections()) s.addFrontComponents(d);
+  ASSERT_EQ(s.sets.size(), 6u);
+  for (uint64_t seed = 1; seed <= 5; ++seed) {
+    SegmentOptions o;
+    o.seed = seed;
+    o.restarts = 2;
+    const SegmentResult r = segment(s.problem(), o);
+    EXPECT_EQ(r.energy.hard, 0);
+    std::set<int> used(r.labels.begin(), r.labels.end());
+    ASSERT_EQ(used.size(), 2u) << "seed " << seed;
+    EXPECT_NEAR(s.sets[*used.begin()].direction.dot(s.sets[*used.rbegin()].direction), -1.0, 1e-12);
+    expectSameEnergy(r.energy, evaluateEnergy(s.problem(), r.labels));
+  }
+}
+
+TEST(AlphaExpansion, ShellConstraintForbidsInterlockingSeam) {
+  Scene s(test::makeSphere(16, 32));
+  s.addSet(Vec3::UnitZ(), [&](int f) { return s.centroid(f).z() > 0; });   // 0
+  s.addSet(Vec3::UnitZ(), [&](int f) { return s.centroid(f).z() < 0; });   // 1: interlocks with 0 (Eq. 4)
+  s.addSet(-Vec3::UnitZ(), [&](int f) { return s.centroid(f).z() < 0; });  // 2
+  int usedInterlocking = 0;
+  for (uint64_t seed = 1; seed <= 8; ++seed) {
+    AlphaExpansionSolver solver(s.problem());
+    solver.initializeRandom(seed);
+    solver.run();
+    EXPECT_EQ(solver.energy().hard, 0);
+    EXPECT_EQ(std::count(solver.labels().begin(), solver.labels().end(), 1), 0) << "seed " << seed;
+    AlphaExpansionSolver noShell(s.problem(1000.0, false));
+    noShell.initializeRandom(seed);
+    noShell.run();
+    EXPECT_EQ(noShell.energy().hard, 0);
+    usedInterlocking += std::count(noShell.labels().begin(), noShell.labels().end(), 1) > 0;
+  }
+  EXPECT_GT(usedInterlocking, 0) << "without Eq. 4 label 1 is as good as label 2, some seed should keep it";
+}
+
+TEST(AlphaExpansion, NoSeamConstraintMovesTheSeam) {
+  // Overlapping caps: the seam may run anywhere in the band |z| < 0.3; the
+  // shortest circles there are its rims.
+  Scene s(test::makeSphere(24, 48));
+  s.addSet(Vec3::UnitZ(), [&](int f) { return s.centroid(f).z() > -0.3; });
+  s.addSet(-Vec3::UnitZ(), [&](int f) { return s.centroid(f).z() < 0.3; });
+  AlphaExpansionSolver solver(s.problem());
+  solver.initializeRandom(3);
+  solver.run();
+  ASSERT_EQ(solver.energy().hard, 0);
+  const std::vector<int> before = solver.labels();
+  const std::vector<int> seam = seamEdgeIds(s, before);
+  ASSERT_FALSE(seam.empty());
+  UserConstraints c;
+  c.noSeam.assign(s.mesh.numFaces(), 0);
+  for (int e : seam) c.noSeam[s.topo.edgeFaces[e][0]] = c.noSeam[s.topo.edgeFaces[e][1]] = 1;
+  solver.setConstraints(c);
+  EXPECT_GT(solver.energy().hard, 0) << "the old seam now violates the constraint";
+  solver.run();
+  EXPECT_EQ(solver.energy().hard, 0);
+  EXPECT_EQ(labelsUsed(solver.labels()), 2);
+  for (int e : seamEdgeIds(s, solver.labels())) {
+    EXPECT_FALSE(c.noSeam[s.topo.edgeFaces[e][0]]);
+    EXPECT_FALSE(c.noSeam[s.topo.edgeFaces[e][1]]);
+  }
+  SegmentationProblem p = s.problem();
+  p.constraints = c;
+  expectSameEnergy(solver.energy(), evaluateEnergy(p, solver.labels()));
+}
+
+TEST(AlphaExpansion, InfeasibleConstraintsLeaveHardTermsAndReportFaces) {
+  Scene s(test::makeSphere(16, 32));
+  for (const Vec3& d : axisDirections()) s.addFrontComponents(d);
+  SegmentationProblem p = s.problem();
+  p.constraints.noSeam.assign(s.mesh.numFaces(), 1);  // no seam anywhere, but no set covers the sphere
+  const SegmentResult r = segment(p);
+  EXPECT_GT(r.energy.hard, 0);
+  AlphaExpansionSolver solver(p);
+  solver.initializeRandom(1);
+  solver.run();
+  const std::vector<int> bad = solver.violatingFaces();
+  ASSERT_FALSE(bad.empty());
+  EXPECT_EQ(solver.energy().hard, evaluateEnergy(p, solver.labels()).hard);
+  for (int f : bad) {
+    bool onSeam = false;
+    for (int g : s.topo.faceNeighbors[f]) onSeam |= g >= 0 && solver.labels()[g] != solver.labels()[f];
+    EXPECT_TRUE(onSeam) << "face " << f;
+  }
+}
+
+TEST(AlphaExpansion, FaceWithoutAnyLabelIsAnInputError) {
+  Scene s(test::makeSphere(8, 16));
+  s.addSet(Vec3::UnitZ(), [](int f) { return f != 7; });
+  AlphaExpansionSolver solver(s.problem());
+  try {
+    solver.initializeRandom(1);
+    FAIL() << "expected InputError";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("face 7"), std::string::npos) << e.what();
+  }
+}
+
+TEST(AlphaExpansion, NoDeformMovesAFaceOffItsFlippedLabel) {
+  Scene s(test::makeSphere(8, 16));
+  s.addSet(Vec3::UnitZ(), [](int) { return true; });
+  s.addSet(-Vec3::UnitZ(), [&](int f) { return s.centroid(f).z() < 0.2; });
+  const int f = s.mesh.numFaces() - 1;  // at the south pole: in both sets
+  s.sets[0].flags[f] = kFlipped;
+  s.sets[0].flags[0] = kFlipped;  // face 0, at the north pole, is only in set 0
+  AlphaExpansionSolver solver(s.problem(1.0, false));
+  solver.setLabeling(std::vector<int>(s.mesh.numFaces(), 0), 1);
+  EXPECT_EQ(solver.energy().hard, 0) << "flipped faces are no-seam (Eq. 7), but there is no seam";
+  UserConstraints c;
+  c.noDeform.assign(s.mesh.numFaces(), 0);
+  c.noDeform[f] = 1;
+  solver.setConstraints(c);
+  EXPECT_EQ(solver.labels()[f], 1);
+  EXPECT_EQ(solver.energy().hard, 0);
+  EXPECT_EQ(solver.energy().seam, evaluateEnergy(solver.problem(), solver.labels()).seam);
+  c.noDeform[0] = 1;
+  EXPECT_THROW(solver.setConstraints(c), InputError);
+  EXPECT_EQ(solver.labels()[f], 1) << "a rejected edit leaves the labeling";
+}
+
+TEST(AlphaExpansion, EnergyNeverRisesAndMatchesEvaluation) {
+  for (int seed = 1; seed <= 4; ++seed) {
+    Scene s = randomScene(seed);
+    SegmentationProblem p = s.problem(seed % 2 ? 0.5 : 0.0, seed % 3 != 0);
+    p.constraints = randomConstraints(s, seed);
+    AlphaExpansionSolver solver(p);
+    solver.initializeRandom(seed);
+    Energy last = solver.energy();
+    expectSameEnergy(last, evaluateEnergy(p, solver.labels()));
+    int steps = 0;
+    for (; steps < 2000; ++steps) {
+      const ExpansionStep st = solver.step();
+      const Energy e = solver.energy();
+      EXPECT_FALSE(last < e) << "step " << steps;
+      if (st.improved) {
+        EXPECT_TRUE(e < last);
+        expectSameEnergy(e, evaluateEnergy(p, solver.labels()));
+      } else {
+        EXPECT_EQ(st.changedFaces, 0);
+      }
+      last = e;
+      if (st.converged) break;
+    }
+    EXPECT_LT(steps, 2000) << "converges";
+    EXPECT_GT(solver.stats().improvements, 0);
+  }
+}
+
+TEST(AlphaExpansion, SkippingNeverChangesTheResult) {
+  for (int seed = 1; seed <= 4; ++seed) {
+    Scene s = randomScene(seed + 10);
+    SegmentationProblem p = s.problem(seed % 2 ? 1000.0 : 0.2, true);
+    p.constraints = randomConstraints(s, seed);
+    AlphaExpansionOptions plain;
+    plain.skipHopeless = false;
+    AlphaExpansionSolver a(p), b(p, plain);
+    a.initializeRandom(seed);
+    b.initializeRandom(seed);
+    a.run();
+    b.run();
+    EXPECT_EQ(a.labels(), b.labels()) << "seed " << seed;
+    expectSameEnergy(a.energy(), b.energy());
+    EXPECT_GT(a.stats().expansionsSkipped, 0);
+    EXPECT_LT(a.stats().expansionsRun, b.stats().expansionsRun);
+  }
+}
+
+TEST(AlphaExpansion, DeterministicForAnyThreadCount) {
+  Scene s = randomScene(5);
+  SegmentationProblem p = s.problem(0.3, true);
+  SegmentOptions o;
+  o.restarts = 5;
+  o.seed = 42;
+  o.threads = 1;
+  const SegmentResult one = segment(p, o);
+  o.threads = 3;
+  const SegmentResult three = segment(p, o);
+  EXPECT_EQ(one.labels, three.labels);
+  EXPECT_EQ(one.bestRestart, three.bestRestart);
+  EXPECT_EQ(one.energy.hard, three.energy.hard);
+  EXPECT_EQ(one.energy.finite(), three.energy.finite());
+}
+
+TEST(AlphaExpansion, SetLambdaContinuesFromTheLabeling) {
+  Scene s = randomScene(6);
+  SegmentationProblem p = s.problem(0.0, true);
+  AlphaExpansionSolver solver(p);
+  solver.initializeRandom(9);
+  solver.run();
+  const std::vector<int> before = solver.labels();
+  for (double lambda : {0.05, 0.5, 5.0}) {
+    const std::vector<int> start = solver.labels();
+    solver.setLambda(lambda);
+    EXPECT_EQ(solver.labels(), start);
+    p.lambda = lambda;
+    const Energy atStart = evaluateEnergy(p, start);
+    expectSameEnergy(solver.energy(), atStart);
+    solver.run();
+    EXPECT_FALSE(atStart < solver.energy()) << "lambda " << lambda;
+    expectSameEnergy(solver.energy(), evaluateEnergy(p, solver.labels()));
+  }
+  EXPECT_LE(labelsUsed(solver.labels()), labelsUsed(before));
+}
+
+TEST(AlphaExpansion, EveryStepIsAnOptimalExpansionMove) {
+  // The reference builds the textbook graph over the whole mesh; its move from
+  // the same labeling must not beat ours (ties may pick another labeling).
+  for (int seed = 1; seed <= 3; ++seed) {
+    Scene s = randomScene(seed + 20);
+    SegmentationProblem p = s.problem(seed == 1 ? 0.0 : 0.3, seed != 3);
+    p.constraints = randomConstraints(s, seed);
+    const bench::RefProblem ref(p);
+    AlphaExpansionOptions plain;
+    plain.skipHopeless = false;
+    AlphaExpansionSolver solver(p, plain);
+    solver.initializeRandom(seed);
+    for (int k = 0; k < 3 * static_cast<int>(s.sets.size()); ++k) {
+      const std::vector<int> before = solver.labels();
+      const Energy start = solver.energy();
+      const ExpansionStep st = solver.step();
+      const Energy refMove = ref.energy(bench::expansionMove(ref, before, st.label));
+      const Energy best = refMove < start ? refMove : start;
+      EXPECT_EQ(solver.energy().hard, best.hard) << "seed " << seed << " step " << k;
+      if (solver.energy().hard == best.hard)
+        EXPECT_LE(solver.energy().finite(), best.finite() + 1e-9) << "seed " << seed << " step " << k;
+      if (st.converged) break;
+    }
+  }
+}
+
+TEST(AlphaExpansion, NotWorseThanTheReference) {
+  // Single runs vary by 30% with the label order (Sec 5.2), so compare the
+  // mean and the best over the same number of runs.
+  Scene s = randomScene(7);
+  for (CandidateSet& set : s.sets) std::fill(set.flags.begin(), set.flags.end(), 0);
+  constexpr int kRuns = 10;
+  for (double lambda : {0.0, 0.4}) {
+    const SegmentationProblem p = s.problem(lambda, true);
+    double refSum = 0.0, oursSum = 0.0, refBest = HUGE_VAL, oursBest = HUGE_VAL;
+    for (uint64_t seed = 1; seed <= kRuns; ++seed) {
+      std::vector<int> labels;
+      const Energy ref = bench::referenceAlphaExpansion(p, seed, &labels);
+      expectSameEnergy(ref, evaluateEnergy(p, labels));
+      AlphaExpansionSolver solver(p);
+      solver.initializeRandom(seed);
+      solver.run();
+      ASSERT_EQ(ref.hard, 0);
+      ASSERT_EQ(solver.energy().hard, 0);
+      refSum += ref.finite();
+      oursSum += solver.energy().finite();
+      refBest = std::min(refBest, ref.finite());
+      oursBest = std::min(oursBest, solver.energy().finite());
+    }
+    EXPECT_LE(oursSum, refSum * 1.005) << "lambda " << lambda;
+    EXPECT_LE(oursBest, refBest * 1.005) << "lambda " << lambda;
+  }
+}
+
+TEST(AlphaExpansion, RealMeshFrontComponents) {
+  const auto path = test::sharedMesh("bimba.ply");
+  if (!path) GTEST_SKIP() << "bimba.ply not found";
+  LoadedMesh loaded;
+  try {
+    loaded = loadMesh(*path);
+  } catch (const std::exception& e) {
+    GTEST_SKIP() << "loader not ready: " << e.what();
+  }
+  Scene s(transformed(loaded.mesh, unitCubeTransform(loaded.mesh)));
+  for (const Vec3& d : fibonacciDirections(100)) s.addFrontComponents(d);
+  const auto t0 = std::chrono::steady_clock::now();
+  SegmentOptions o;
+  o.restarts = 2;
+  const double lam = getenv("LAM") ? atof(getenv("LAM")) : 1000.0;
+  const SegmentResult r = segment(s.problem(lam, true), o);
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  std::printf("bimba: %d faces, %zu labels: %.2f s, %d labels used, hard %lld, seam %.4f, run %lld skipped %lld nodes %lld edges %lld\n",
+              s.mesh.numFaces(), s.sets.size(), seconds, labelsUsed(r.labels), static_cast<long long>(r.energy.hard),
+              r.energy.seam, static_cast<long long>(r.stats.expansionsRun),
+              static_cast<long long>(r.stats.expansionsSkipped), (long long)r.stats.graphNodes, (long long)r.stats.graphEdges);
+  expectSameEnergy(r.energy, evaluateEnergy(s.problem(1000.0, true), r.labels));
+  for (int f = 0; f < s.mesh.numFaces(); ++f) {
+    const std::vector<int>& faces = s.sets[r.labels[f]].faces;
+    ASSERT_TRUE(std::binary_search(faces.begin(), faces.end(), f)) << "face " << f;
+  }
+  EXPECT_LT(seconds, 10.0);
+}
+
+}  // namespace
+}  // namespace parting

@@ -1,0 +1,134 @@
+// End-to-end known answers of the whole method (core/pipeline.h), in process.
+#include "core/check.h"
+#include "core/pipeline.h"
+#include "tests/support.h"
+
+#include <gtest/gtest.h>
+
+#include <set>
+
+using namespace parting;
+
+namespace {
+
+LoadedMesh asLoaded(const TriMesh& mesh) {
+  LoadedMesh l;
+  l.mesh = mesh;
+  l.path = "(generated)";
+  l.inputTriangles = mesh.numFaces();
+  for (int i = 0; i < mesh.numFaces(); ++i) l.inputToFace.push_back(i);
+  l.flipped.assign(mesh.numFaces(), 0);
+  l.components = 1;
+  return l;
+}
+
+PipelineOptions fastOptions() {
+  PipelineOptions o;
+  o.directions = 200;
+  o.restarts = 2;
+  o.threads = 2;
+  return o;
+}
+
+// Every part of a result, as in-memory meshes, with its direction.
+struct PartMeshes {
+  std::vector<TriMesh> meshes;
+  std::vector<Vec3> directions;
+};
+
+PartMeshes partMeshes(const PipelineResult& r) {
+  PartMeshes out;
+  const DeformedResult& d = r.deformed;
+  for (size_t p = 0; p < d.parts.size(); ++p) {
+    TriMesh m;
+    std::vector<int> remap(d.deformed.V.size(), -1);
+    for (int f = 0; f < d.deformed.numFaces(); ++f) {
+      if (d.deformedFacePart[f] != static_cast<int>(p)) continue;
+      Face t;
+      for (int k = 0; k < 3; ++k) {
+        int& r2 = remap[d.deformed.F[f][k]];
+        if (r2 < 0) {
+          r2 = m.numVertices();
+          m.V.push_back(d.deformed.V[d.deformed.F[f][k]]);
+        }
+        t[k] = r2;
+      }
+      m.F.push_back(t);
+    }
+    out.meshes.push_back(std::move(m));
+    out.directions.push_back(d.parts[p].direction);
+  }
+  return out;
+}
+
+void expectHeightFields(const PipelineResult& r, bool shell) {
+  const PartMeshes parts = partMeshes(r);
+  for (size_t p = 0; p < parts.meshes.size(); ++p) {
+    EXPECT_TRUE(checkC1(parts.meshes[p], parts.directions[p]).ok) << "part " << p << ": " << checkC1(parts.meshes[p], parts.directions[p]).detail;
+    EXPECT_TRUE(checkC2(parts.meshes[p], parts.directions[p]).ok) << "part " << p << ": " << checkC2(parts.meshes[p], parts.directions[p]).detail;
+    EXPECT_TRUE(checkConnected(parts.meshes[p]).ok) << "part " << p;
+  }
+  if (shell)
+    for (const CheckItem& item : checkC3(parts.meshes, parts.directions)) EXPECT_TRUE(item.ok) << item.detail;
+  EXPECT_TRUE(r.deformed.failures.empty());
+}
+
+PipelineResult run(const TriMesh& mesh, const PipelineOptions& o) {
+  const PreparedMesh prepared = prepareMesh(asLoaded(mesh));
+  return runPipeline(prepared, {}, o);
+}
+
+}  // namespace
+
+TEST(Pipeline, HemisphereIsOnePart) {
+  const PipelineResult r = run(test::makeHemisphere(6, 32), fastOptions());
+  EXPECT_EQ(r.deformed.parts.size(), 1u);
+  expectHeightFields(r, true);
+}
+
+TEST(Pipeline, ClosedSphereNeedsTwoParts) {
+  const PipelineResult r = run(test::makeSphere(16, 32), fastOptions());
+  EXPECT_EQ(r.deformed.parts.size(), 2u);
+  expectHeightFields(r, true);
+}
+
+TEST(Pipeline, OverlappingRampIsSplit) {
+  // Fig. 2: every face satisfies C1 for +z, but the ramp overlaps itself.
+  PipelineOptions o = fastOptions();
+  o.gamma = 0.0;
+  const PipelineResult r = run(test::makeSpiralRamp(1.5, 96, 4), o);
+  EXPECT_GE(r.deformed.parts.size(), 2u);
+  expectHeightFields(r, true);
+}
+
+TEST(Pipeline, GammaZeroGivesZeroArapResidual) {
+  PipelineOptions o = fastOptions();
+  o.gamma = 0.0;
+  const PipelineResult r = run(test::makeSphere(12, 24), o);
+  EXPECT_EQ(r.deformed.violatingBefore, 0);
+  EXPECT_DOUBLE_EQ(r.deformed.arapResidual, 0.0);
+  expectHeightFields(r, true);
+}
+
+TEST(Pipeline, SmallBuildVolumeForcesMoreParts) {
+  const TriMesh sphere = test::makeSphere(16, 32, 1.0);
+  PipelineOptions o = fastOptions();
+  const size_t free = run(sphere, o).deformed.parts.size();
+  o.buildVolume = Vec3(1.2, 1.2, 1.2);  // the sphere is 2 x 2 x 2
+  const PipelineResult r = run(sphere, o);
+  EXPECT_GT(r.deformed.parts.size(), free);
+  const PartMeshes parts = partMeshes(r);
+  for (size_t p = 0; p < parts.meshes.size(); ++p)
+    EXPECT_TRUE(checkC4(parts.meshes[p], parts.directions[p], *o.buildVolume).ok) << "part " << p;
+  expectHeightFields(r, true);
+}
+
+TEST(Pipeline, SameSeedSameLabelsAcrossThreadCounts) {
+  const TriMesh mesh = test::makeSphere(12, 24);
+  PipelineOptions o = fastOptions();
+  o.threads = 1;
+  const PipelineResult a = run(mesh, o);
+  o.threads = 2;
+  const PipelineResult b = run(mesh, o);
+  EXPECT_EQ(a.segmentation.labels, b.segmentation.labels);
+}

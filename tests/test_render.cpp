@@ -1,0 +1,287 @@
+// Pixel tests of the renderer in an OSMesa context (no window, no display).
+// References are generated at test time from a first render with fixed
+// parameters instead of committed PNGs: llvmpipe's rasterization differs
+// between Mesa versions in edge pixels, while a render -> change -> change back
+// -> render cycle must reproduce the first image (this also tests the dirty
+// flags: stale GPU data would show as a difference).
+#include "app/gl_context.h"
+#include "core/mesh_io.h"
+#include "core/mesh_topology.h"
+#include "render/image.h"
+#include "render/renderer.h"
+#include "render/scene.h"
+#include "tests/support.h"
+
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+
+namespace parting {
+namespace {
+
+constexpr int kW = 160, kH = 120;
+
+/// Scene fixture: a unit sphere split at z = 0 into part 0 (+z) and part 1 (-z).
+struct SphereScene {
+  TriMesh mesh = test::makeSphere(16, 32);
+  MeshTopology topo = buildTopology(mesh);
+  std::vector<Vec3> normals = faceNormals(mesh);
+  std::vector<int> facePart;
+  Scene scene;
+  Camera camera;
+
+  SphereScene() {
+    for (const Vec3& n : normals) facePart.push_back(n.z() >= 0 ? 0 : 1);
+    scene.original.mesh = &mesh;
+    scene.original.geometryVersion = newVersion();
+    scene.parts = makeSceneParts(mesh, facePart, {Vec3::UnitZ(), -Vec3::UnitZ()});
+    repack({}, {});
+    scene.view.arrows = false;
+    const auto box = boundingBox(mesh);
+    camera.fit(box[0], box[1]);
+    camera.lookAlong(-Vec3::UnitX(), Vec3::UnitZ());  // eye on +x, +z up on screen
+  }
+  void repack(const std::vector<uint8_t>& noSeam, const std::vector<uint8_t>& noDeform) {
+    scene.original.faceData = packFaceData(topo, facePart, scene.parts, normals, noSeam, noDeform);
+    scene.original.faceDataVersion = newVersion();
+  }
+};
+
+/// Rendering context shared by the tests (creating one costs ~50 ms).
+class RenderTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    context_ = createOsMesaContext(kW, kH).release();
+    renderer_ = new Renderer(context_->gl());
+  }
+  static void TearDownTestSuite() {
+    delete renderer_;
+    delete context_;
+  }
+  Image render(const Scene& scene, const Camera& camera) {
+    renderer_->draw(scene, camera, kW, kH);
+    return readFramebuffer(context_->gl(), kW, kH);
+  }
+  static GlContext* context_;
+  static Renderer* renderer_;
+};
+GlContext* RenderTest::context_ = nullptr;
+Renderer* RenderTest::renderer_ = nullptr;
+
+/// Writes the image as PPM under the build tree when PARTING_DUMP_IMAGES is set (debugging failed pixel tests).
+void dump(const Image& image, const std::string& name) {
+  if (!std::getenv("PARTING_DUMP_IMAGES")) return;
+  const std::string path = test::scratchDir("render_dump_" + name) + "/" + name + ".ppm";
+  FILE* f = std::fopen(path.c_str(), "wb");
+  if (!f) return;
+  std::fprintf(f, "P6 %d %d 255\n", image.width, image.height);
+  for (size_t i = 0; i < image.rgba.size(); i += 4) std::fwrite(&image.rgba[i], 1, 3, f);
+  std::fclose(f);
+  std::printf("wrote %s\n", path.c_str());
+}
+
+bool near(const std::array<uint8_t, 3>& p, const Eigen::Vector3f& c, int tolerance) {
+  for (int i = 0; i < 3; ++i)
+    if (std::abs(p[i] - static_cast<int>(std::lround(c[i] * 255))) > tolerance) return false;
+  return true;
+}
+
+/// Index of the part colour whose chromaticity (rgb / sum) is closest to the pixel's.
+int nearestColor(const std::array<uint8_t, 3>& p, const std::vector<Eigen::Vector3f>& colors) {
+  const Eigen::Vector3f q(p[0], p[1], p[2]);
+  int best = -1;
+  double bestDistance = 1e9;
+  for (size_t i = 0; i < colors.size(); ++i) {
+    const double d = (q / std::max(q.sum(), 1.0f) - colors[i] / colors[i].sum()).norm();
+    if (d < bestDistance) bestDistance = d, best = static_cast<int>(i);
+  }
+  return best;
+}
+
+bool isDark(const std::array<uint8_t, 3>& p) { return p[0] < 40 && p[1] < 40 && p[2] < 40; }
+
+int maxDifference(const Image& a, const Image& b) {
+  int worst = 0;
+  for (size_t i = 0; i < a.rgba.size(); ++i) worst = std::max(worst, std::abs(a.rgba[i] - b.rgba[i]));
+  return worst;
+}
+
+TEST_F(RenderTest, BackgroundPartColorsAndSeam) {
+  SphereScene s;
+  const Image image = render(s.scene, s.camera);
+  for (auto [x, y] : {std::pair{0, 0}, {kW - 1, 0}, {0, kH - 1}, {kW - 1, kH - 1}}) {
+    EXPECT_TRUE(near(image.pixel(x, y), s.scene.view.background, 2)) << x << "," << y;
+  }
+  const std::vector<Eigen::Vector3f> colors = {s.scene.parts[0].color, s.scene.parts[1].color};
+  EXPECT_EQ(nearestColor(image.pixel(kW / 2, kH / 2 - 20), colors), 0);  // upper half: part 0 (+z)
+  EXPECT_EQ(nearestColor(image.pixel(kW / 2, kH / 2 + 20), colors), 1);
+  int dark = 0;
+  for (int y = kH / 2 - 3; y <= kH / 2 + 3; ++y) dark += isDark(image.pixel(kW / 2, y));
+  EXPECT_GE(dark, 1) << "the seam at the equator must show as a dark line";
+  int darkElsewhere = 0;
+  for (int y = kH / 2 - 30; y < kH / 2 - 8; ++y) darkElsewhere += isDark(image.pixel(kW / 2, y));
+  EXPECT_EQ(darkElsewhere, 0);
+}
+
+TEST_F(RenderTest, SeamsOffRemovesTheLine) {
+  SphereScene s;
+  s.scene.view.seams = false;
+  const Image image = render(s.scene, s.camera);
+  for (int y = kH / 2 - 3; y <= kH / 2 + 3; ++y) EXPECT_FALSE(isDark(image.pixel(kW / 2, y))) << y;
+}
+
+TEST_F(RenderTest, PaintedOverlayIsVisible) {
+  SphereScene s;
+  std::vector<uint8_t> noSeam(s.mesh.F.size(), 0);
+  for (int f = 0; f < s.mesh.numFaces(); ++f) {
+    const Vec3 c = (s.mesh.V[s.mesh.F[f][0]] + s.mesh.V[s.mesh.F[f][1]] + s.mesh.V[s.mesh.F[f][2]]) / 3.0;
+    if (c.x() > 0.5 && c.z() > 0.3) noSeam[f] = 1;  // the front cap of the upper part
+  }
+  const Image before = render(s.scene, s.camera);
+  s.repack(noSeam, {});
+  const Image after = render(s.scene, s.camera);
+  dump(after, "overlay");
+  // Pixels that moved towards the overlay's cyan: less red, more green.
+  int tinted = 0, tintedBelow = 0;
+  for (int y = 0; y < kH; ++y)
+    for (int x = 0; x < kW; ++x) {
+      const auto a = after.pixel(x, y), b = before.pixel(x, y);
+      const bool cyan = a[1] > b[1] + 20 && a[0] + 10 < b[0];
+      (y < kH / 2 ? tinted : tintedBelow) += cyan;
+    }
+  EXPECT_GT(tinted, 100) << "overlay pixels expected in the painted region";
+  EXPECT_EQ(tintedBelow, 0) << "nothing was painted on the lower part";
+}
+
+TEST_F(RenderTest, ViolatingFacesAreRed) {
+  SphereScene s;
+  std::fill(s.facePart.begin(), s.facePart.end(), 0);  // everything +z: the lower half violates (C1)
+  s.repack({}, {});
+  const Image image = render(s.scene, s.camera);
+  dump(image, "violations");
+  const auto p = image.pixel(kW / 2, kH / 2 + 15);
+  EXPECT_GT(p[0], 120);
+  EXPECT_LT(p[1], 40);
+  EXPECT_EQ(nearestColor(image.pixel(kW / 2, kH / 2 - 20), {s.scene.parts[0].color, s.scene.parts[1].color}), 0);
+}
+
+TEST_F(RenderTest, ExplodedViewOpensAGapAtTheSeam) {
+  SphereScene s;
+  s.scene.view.explode = 0.5f;  // parts move apart by 0.5 * diagonal / 2 each along +-z
+  const Image image = render(s.scene, s.camera);
+  EXPECT_TRUE(near(image.pixel(kW / 2, kH / 2), s.scene.view.background, 2));
+}
+
+TEST_F(RenderTest, ChangeAndRestoreReproducesTheReference) {
+  SphereScene s;
+  s.scene.view.arrows = true;
+  const Image reference = render(s.scene, s.camera);
+  // Modify labels, masks and view settings, then restore them.
+  std::vector<int> saved = s.facePart;
+  std::fill(s.facePart.begin(), s.facePart.end(), 1);
+  s.repack(std::vector<uint8_t>(s.mesh.F.size(), 1), {});
+  s.scene.view.wireframe = true;
+  s.scene.view.heatMap = true;
+  const Image changed = render(s.scene, s.camera);
+  EXPECT_GT(maxDifference(reference, changed), 50);
+  s.facePart = saved;
+  s.repack({}, {});
+  s.scene.view.wireframe = false;
+  s.scene.view.heatMap = false;
+  const Image restored = render(s.scene, s.camera);
+  EXPECT_LE(maxDifference(reference, restored), 0);
+}
+
+TEST_F(RenderTest, HeatMapAndLegend) {
+  SphereScene s;
+  s.scene.original.vertexScalar.resize(s.mesh.V.size());
+  for (size_t v = 0; v < s.mesh.V.size(); ++v) s.scene.original.vertexScalar[v] = float(0.5 * (s.mesh.V[v].z() + 1));
+  s.scene.original.scalarVersion = newVersion();
+  s.scene.view.heatMap = true;
+  const Image image = render(s.scene, s.camera);
+  dump(image, "heat");
+  // Legend bar at the right edge (NDC x 0.86..0.92): bottom is dark blue, top red.
+  const int x = static_cast<int>((0.89 + 1) / 2 * kW);
+  const auto top = image.pixel(x, static_cast<int>(kH * 0.17)), bottom = image.pixel(x, static_cast<int>(kH * 0.83));
+  EXPECT_GT(top[0], 150);
+  EXPECT_GT(bottom[2], bottom[0] + 50);
+  // Surface: the top of the sphere (z=1) is hot, the bottom cold.
+  const auto hot = image.pixel(kW / 2, kH / 2 - 22), cold = image.pixel(kW / 2, kH / 2 + 22);
+  EXPECT_GT(hot[0], hot[2]);
+  EXPECT_GT(cold[2], cold[0]);
+}
+
+TEST_F(RenderTest, ArrowsAndBuildVolumeDrawSomething) {
+  SphereScene s;
+  const Image plain = render(s.scene, s.camera);
+  s.scene.view.arrows = true;
+  s.scene.view.buildVolume = Vec3(1.0, 1.0, 1.0);
+  const Image decorated = render(s.scene, s.camera);
+  EXPECT_GT(maxDifference(plain, decorated), 50);
+}
+
+TEST_F(RenderTest, RealMeshRenders) {
+  const auto path = test::sharedMesh("bimba.ply");
+  if (!path) GTEST_SKIP() << "../shared/meshes/bimba.ply not present";
+  LoadedMesh loaded;
+  try {
+    loaded = loadMesh(*path);
+  } catch (const std::exception& e) {
+    GTEST_SKIP() << "loader not ready: " << e.what();
+  }
+  const MeshTopology topo = buildTopology(loaded.mesh);
+  const std::vector<Vec3> normals = faceNormals(loaded.mesh);
+  std::vector<int> facePart;  // stand-in labeling: sign of n.y
+  for (const Vec3& n : normals) facePart.push_back(n.y() >= 0 ? 0 : 1);
+  Scene scene;
+  scene.original.mesh = &loaded.mesh;
+  scene.original.geometryVersion = newVersion();
+  scene.parts = makeSceneParts(loaded.mesh, facePart, {Vec3::UnitY(), -Vec3::UnitY()});
+  scene.original.faceData = packFaceData(topo, facePart, scene.parts, normals, {}, {});
+  Camera camera;
+  const auto box = boundingBox(loaded.mesh);
+  camera.fit(box[0], box[1]);
+  setStandardView(camera, "iso");
+  const Image image = render(scene, camera);
+  int covered = 0;
+  for (int y = 0; y < kH; ++y)
+    for (int x = 0; x < kW; ++x) covered += !near(image.pixel(x, y), scene.view.background, 2);
+  EXPECT_GT(covered, kW * kH / 10);
+  EXPECT_LT(covered, kW * kH);
+}
+
+TEST_F(RenderTest, LargeMeshFramesAreFastAfterUpload) {
+  SphereScene s;
+  TriMesh big = test::makeSphere(320, 640);  // ~409k faces
+  const MeshTopology topo = buildTopology(big);
+  const std::vector<Vec3> normals = faceNormals(big);
+  std::vector<int> facePart;
+  for (const Vec3& n : normals) facePart.push_back(n.z() >= 0 ? 0 : 1);
+  Scene scene;
+  scene.original.mesh = &big;
+  scene.original.geometryVersion = newVersion();
+  scene.parts = makeSceneParts(big, facePart, {Vec3::UnitZ(), -Vec3::UnitZ()});
+  scene.original.faceData = packFaceData(topo, facePart, scene.parts, normals, {}, {});
+  using Clock = std::chrono::steady_clock;
+  const auto t0 = Clock::now();
+  render(scene, s.camera);
+  const auto t1 = Clock::now();
+  for (int i = 0; i < 3; ++i) render(scene, s.camera);
+  const auto t2 = Clock::now();
+  scene.original.faceData = packFaceData(topo, facePart, scene.parts, normals, {}, {});
+  scene.original.faceDataVersion = newVersion();
+  render(scene, s.camera);
+  const auto t3 = Clock::now();
+  const double first = std::chrono::duration<double>(t1 - t0).count();
+  const double steady = std::chrono::duration<double>(t2 - t1).count() / 3;
+  const double relabel = std::chrono::duration<double>(t3 - t2).count();
+  std::printf("409k faces %dx%d: first frame %.3f s, steady %.3f s, relabel frame %.3f s\n", kW, kH, first, steady,
+              relabel);
+  EXPECT_LT(steady, 2.0) << "llvmpipe on 2 cores; a GPU draws this in a millisecond";
+}
+
+}  // namespace
+}  // namespace parting

@@ -1,0 +1,183 @@
+#include "ui/editor_state.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace parting {
+
+void FrameStats::add(float ms) {
+  constexpr size_t kWindow = 600;  // ten seconds at 60 Hz
+  if (milliseconds.size() < kWindow) {
+    milliseconds.push_back(ms);
+  } else {
+    milliseconds[next] = ms;
+  }
+  next = (next + 1) % kWindow;
+}
+
+float FrameStats::percentile(double p) const {
+  if (milliseconds.empty()) return 0.0f;
+  std::vector<float> sorted = milliseconds;
+  const size_t k = std::min(sorted.size() - 1, static_cast<size_t>(std::floor(p * (sorted.size() - 1) + 0.5)));
+  std::nth_element(sorted.begin(), sorted.begin() + k, sorted.end());
+  return sorted[k];
+}
+
+float FrameStats::last() const {
+  if (milliseconds.empty()) return 0.0f;
+  return milliseconds[(next + milliseconds.size() - 1) % milliseconds.size()];
+}
+
+void logMessage(EditorState& state, LogEntry::Level level, const std::string& text, std::vector<int> faces) {
+  state.log.push_back({level, text, std::move(faces)});
+  if (state.log.size() > 500) state.log.erase(state.log.begin());
+}
+
+void setMesh(EditorState& state, std::shared_ptr<const PreparedMesh> mesh, const std::string& path) {
+  state.mesh = std::move(mesh);
+  state.meshPath = path;
+  state.meshVersion = newVersion();
+  state.constraints = {};
+  state.constraints.resize(state.mesh->loaded.mesh.numFaces());
+  state.constraintsVersion = newVersion();
+  state.snapshot.reset();
+  state.undo.clear();
+  state.selectedPart = -1;
+  state.framedFaces.clear();
+  state.framedVersion = newVersion();
+  const TriMesh& m = state.mesh->loaded.mesh;
+  state.brush.radius = 0.03 * boundingBoxDiagonal(m);
+  const auto box = boundingBox(m);
+  state.camera.fit(box[0], box[1]);
+  setStandardView(state.camera, "iso");
+}
+
+namespace {
+
+std::vector<uint8_t>& maskOf(UserConstraints& c, MaskKind kind) {
+  return kind == MaskKind::NoSeam ? c.noSeam : c.noDeform;
+}
+
+void applyStroke(EditorState& state, const StrokeEdit& stroke, bool forward) {
+  std::vector<uint8_t>& mask = maskOf(state.constraints, stroke.mask);
+  for (size_t i = 0; i < stroke.faces.size(); ++i) {
+    const int f = stroke.faces[i];
+    if (f >= 0 && f < static_cast<int>(mask.size())) mask[f] = forward ? stroke.after : stroke.before[i];
+  }
+  state.constraintsVersion = newVersion();
+  state.requests.constraintsChanged = true;
+}
+
+}  // namespace
+
+void undoEdit(EditorState& state) {
+  if (!state.undo.canUndo()) return;
+  const Edit& edit = state.undo.undo();
+  if (const auto* stroke = std::get_if<StrokeEdit>(&edit)) {
+    applyStroke(state, *stroke, false);
+    logMessage(state, LogEntry::Level::Info, "undo stroke (" + std::to_string(stroke->faces.size()) + " faces)");
+  } else if (const auto* options = std::get_if<OptionsEdit>(&edit)) {
+    state.options = options->before;
+    state.requests.optionsChanged = true;
+    logMessage(state, LogEntry::Level::Info, "undo " + options->what);
+  }
+}
+
+void redoEdit(EditorState& state) {
+  if (!state.undo.canRedo()) return;
+  const Edit& edit = state.undo.redo();
+  if (const auto* stroke = std::get_if<StrokeEdit>(&edit)) {
+    applyStroke(state, *stroke, true);
+    logMessage(state, LogEntry::Level::Info, "redo stroke (" + std::to_string(stroke->faces.size()) + " faces)");
+  } else if (const auto* options = std::get_if<OptionsEdit>(&edit)) {
+    state.options = options->after;
+    state.requests.optionsChanged = true;
+    logMessage(state, LogEntry::Level::Info, "redo " + options->what);
+  }
+}
+
+void commitOptionsChange(EditorState& state, const PipelineOptions& before, const std::string& what) {
+  state.undo.push(OptionsEdit{before, state.options, what});
+  state.requests.optionsChanged = true;
+}
+
+void frameFaces(EditorState& state, const std::vector<int>& faces) {
+  if (!state.mesh) return;
+  const TriMesh& m = state.mesh->loaded.mesh;
+  if (faces.empty()) {
+    const auto box = boundingBox(m);
+    state.camera.fit(box[0], box[1]);
+    return;
+  }
+  Vec3 lo = Vec3::Constant(1e300), hi = -lo;
+  for (int f : faces) {
+    if (f < 0 || f >= m.numFaces()) continue;
+    for (int v : m.F[f]) lo = lo.cwiseMin(m.V[v]), hi = hi.cwiseMax(m.V[v]);
+  }
+  if (lo.x() > hi.x()) return;
+  const double sceneRadius = 0.5 * boundingBoxDiagonal(m);
+  state.camera.fit(lo, hi);
+  state.camera.distance = std::max(state.camera.distance, 0.05 * sceneRadius);
+  state.camera.sceneRadius = sceneRadius + (state.camera.target - 0.5 * (boundingBox(m)[0] + boundingBox(m)[1])).norm();
+}
+
+void SceneSync::update(const EditorState& state, Scene& scene) {
+  const std::optional<BrushCursor> cursor = scene.view.brush;  // set by the app, kept
+  scene.view = state.view;
+  scene.view.brush = cursor;
+  scene.view.selectedPart = state.selectedPart;
+  scene.view.buildVolume = state.options.buildVolume;
+  if (!state.mesh) {
+    scene.original.mesh = nullptr;
+    scene.deformed.mesh = nullptr;
+    return;
+  }
+  const PreparedMesh& mesh = *state.mesh;
+  const Snapshot* snap = state.snapshot.get();
+  const uint64_t generation = snap ? snap->generation : 0;
+  const DisplayParts* parts = snap ? snap->parts.get() : nullptr;
+  const bool meshChanged = mesh_ != &mesh || meshVersion_ != state.meshVersion;
+  if (meshChanged) {
+    scene.original.mesh = &mesh.loaded.mesh;
+    scene.original.geometryVersion = state.meshVersion;
+  }
+  const bool labelsChanged = meshChanged || generation != generation_ || parts != parts_;
+  if (labelsChanged || constraintsVersion_ != state.constraintsVersion || framedVersion_ != state.framedVersion) {
+    static const std::vector<int> none;
+    const std::vector<int>& facePart = parts ? parts->facePart : none;
+    scene.parts = makeSceneParts(mesh.loaded.mesh, facePart, parts ? parts->directions : std::vector<Vec3>{});
+    scene.original.faceData = packFaceData(mesh.topology, facePart, scene.parts, mesh.normals,
+                                           state.constraints.noSeam, state.constraints.noDeform);
+    for (int f : state.framedFaces) {
+      if (f >= 0 && f < static_cast<int>(scene.original.faceData.size())) scene.original.faceData[f] |= kFaceHighlight;
+    }
+    scene.original.faceDataVersion = newVersion();
+  }
+  const DeformedResult* deformed = snap ? snap->deformed.get() : nullptr;
+  if (meshChanged || deformed != deformed_) {
+    scene.original.vertexScalar.clear();
+    scene.deformed.mesh = nullptr;
+    if (deformed) {
+      for (const Vec3& d : deformed->vertexDisplacement) scene.original.vertexScalar.push_back(float(d.norm()));
+      scene.deformed.mesh = &deformed->deformed;
+      scene.deformed.geometryVersion = newVersion();
+      std::vector<Vec3> directions;
+      for (const Part& p : deformed->parts) directions.push_back(p.direction);
+      scene.deformedParts = makeSceneParts(deformed->deformed, deformed->deformedFacePart, directions);
+      const MeshTopology topo = buildTopology(deformed->deformed);
+      scene.deformed.faceData = packFaceData(topo, deformed->deformedFacePart, scene.deformedParts,
+                                             faceNormals(deformed->deformed), {}, {});
+      scene.deformed.faceDataVersion = newVersion();
+    }
+    scene.original.scalarVersion = newVersion();
+  }
+  mesh_ = &mesh;
+  meshVersion_ = state.meshVersion;
+  generation_ = generation;
+  parts_ = parts;
+  constraintsVersion_ = state.constraintsVersion;
+  framedVersion_ = state.framedVersion;
+  deformed_ = deformed;
+}
+
+}  // namespace parting
