@@ -341,17 +341,16 @@ int EditorApp::run(const std::string& frameLog) {
 }  // namespace
 
 int runEditor(const EditorArgs& args) {
-  if (!displayAvailable()) {
+  try {
+    EditorApp app(args);
+    return app.run(args.frameLog);
+  } catch (const NoDisplayError&) {
     if (args.noDisplayFallback) {
       std::fprintf(stderr, "parting: no display available: running the headless job instead\n");
       return args.noDisplayFallback();
     }
     std::fprintf(stderr, "parting: no display available (try xvfb-run, or `parting screenshot`)\n");
     return 2;
-  }
-  try {
-    EditorApp app(args);
-    return app.run(args.frameLog);
   } catch (const InputError& e) {
     std::fprintf(stderr, "parting: %s\n", e.what());
     return 2;

@@ -7,6 +7,7 @@
 #include "render/gl_api.h"
 
 #include <memory>
+#include <stdexcept>
 #include <string>
 
 struct GLFWwindow;
@@ -28,10 +29,16 @@ class GlContext {
 /// memory. Throws std::runtime_error if OSMesa cannot create it.
 std::unique_ptr<GlContext> createOsMesaContext(int width, int height);
 
+/// Thrown when no window can be opened at all (no X11/Wayland display).
+class NoDisplayError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
 /// A window with a 3.3 core context (GLFW). Owns glfwInit/glfwTerminate.
 class GlfwWindowContext : public GlContext {
  public:
-  /// Throws std::runtime_error when no display is available or the context fails.
+  /// Throws NoDisplayError without a display, std::runtime_error when the context fails.
   GlfwWindowContext(int width, int height, const std::string& title);
   ~GlfwWindowContext() override;
   const GlApi& gl() const override { return gl_; }

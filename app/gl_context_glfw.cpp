@@ -4,6 +4,7 @@
 
 #include "app/gl_context.h"
 
+#include <cstdio>
 #include <stdexcept>
 
 namespace parting {
@@ -15,7 +16,8 @@ bool displayAvailable() {
 }
 
 GlfwWindowContext::GlfwWindowContext(int width, int height, const std::string& title) {
-  if (!glfwInit()) throw std::runtime_error("no display: cannot open a window (GLFW init failed)");
+  glfwSetErrorCallback([](int code, const char* text) { std::fprintf(stderr, "GLFW error %d: %s\n", code, text); });
+  if (!glfwInit()) throw NoDisplayError("no display available: cannot open a window");
   glfwWindowHint(GLFW_CONTEXT_VERSION_MAJOR, 3);
   glfwWindowHint(GLFW_CONTEXT_VERSION_MINOR, 3);
   glfwWindowHint(GLFW_OPENGL_PROFILE, GLFW_OPENGL_CORE_PROFILE);

@@ -38,8 +38,8 @@ void addPipelineOptions(CLI::App* cmd, PipelineOptions& o, std::string& buildVol
       ->capture_default_str();
   cmd->add_option("--seed", o.seed, "random seed (same seed, input and threads -> same labels)")->capture_default_str();
   cmd->add_option("--threads", o.threads, "worker threads, 0 = all cores")->capture_default_str();
-  cmd->add_flag("--shell", o.shell, "enforce the shell constraint C3 (default)");
-  cmd->add_flag("--no-shell", noShell, "do not enforce the shell constraint C3");
+  cmd->add_flag("--shell", o.shell, "enforce the shell constraint C3 for multi-piece molds (Eq. 4)");
+  cmd->add_flag("--no-shell", noShell, "do not enforce C3 (the default)");
   cmd->add_option("--build-volume", buildVolume, "cuboid X,Y,Z in model units (C4)");
   cmd->add_option("--arap-iterations", o.arapIterations, "ARAP iterations (Sec 6)")->capture_default_str();
   cmd->add_flag("--no-deform", noDeform, "skip ARAP; remesh violations directly (Sec 6.4)");

@@ -10,11 +10,6 @@
 
 namespace parting {
 
-// Weak until core/pipeline.cpp defines it, so the executable links while the
-// output writer is being written; export reports that it is unavailable.
-void writeOutputDirectory(const std::string& dir, const PreparedMesh& mesh, const PipelineResult& result,
-                          bool writeInputCopy) __attribute__((weak));
-
 namespace {
 using Clock = std::chrono::steady_clock;
 }
@@ -57,6 +52,7 @@ struct OptimizationWorker::State {
   bool checkFeasibility = false;
   std::optional<std::string> exportDir;
   std::shared_ptr<const DeformedResult> deformed;
+  std::shared_ptr<const DeformedDisplay> deformedDisplay;
   int64_t expansions = 0;
   std::string stage = "idle";
   double progress = 0.0, stageSeconds = 0.0;
@@ -70,7 +66,9 @@ struct OptimizationWorker::State {
     if (messages.size() > 100) messages.pop_front();
   }
   bool hasWork() const {
-    return mesh && (needSets || needDeform || exportDir || (checkFeasibility && sets) || (running && sets));
+    // Stopped means stopped: the sets are only (re)computed for a run, a deformation or an export.
+    const bool wanted = running || needDeform || exportDir;
+    return mesh && ((needSets && wanted) || needDeform || exportDir || (checkFeasibility && sets) || (running && sets));
   }
 };
 
@@ -188,6 +186,7 @@ void OptimizationWorker::loop() {
     }
     snap->expansions = s.expansions;
     snap->deformed = s.deformed;
+    snap->deformedDisplay = s.deformedDisplay;
     snap->constraintsVersion = s.constraintsVersion;
     snap->messages.assign(s.messages.begin(), s.messages.end());
     snap->stageSeconds = s.stageSeconds;
@@ -211,6 +210,7 @@ void OptimizationWorker::loop() {
       s.setDirections.reset();
       s.solver.reset();
       s.deformed.reset();
+      s.deformedDisplay.reset();
       s.restore.reset();
       s.constraints = {};
       if (s.mesh) s.constraints.resize(s.mesh->loaded.mesh.numFaces());
@@ -342,6 +342,7 @@ void OptimizationWorker::loop() {
       s.deformed = std::make_shared<const DeformedResult>(
           deformAndRemesh(*s.mesh, *s.sets, labels, s.constraints, s.options, progress));
     });
+    s.deformedDisplay = std::make_shared<const DeformedDisplay>(makeDeformedDisplay(*s.deformed));
     s.needDeform = false;
     s.stage = s.converged ? "converged" : "idle";
     s.log(LogEntry::Level::Info, "deformed: " + std::to_string(s.deformed->violatingBefore) + " -> " +
@@ -366,7 +367,6 @@ void OptimizationWorker::loop() {
     result.segmentation.energy = s.solver->energy();
     result.segmentation.stats = s.solver->stats();
     result.deformed = *s.deformed;
-    if (!&writeOutputDirectory) throw std::runtime_error("export: the output writer is not in this build yet");
     timed("export", [&] { writeOutputDirectory(dir, *s.mesh, result, s.mesh->loaded.path.empty()); });
     s.stage = "idle";
     s.log(LogEntry::Level::Info, "exported to " + dir);
@@ -387,8 +387,10 @@ void OptimizationWorker::loop() {
       applyEdits(edits);
       if (edits.any()) snapshot(true);
       if (!s.mesh) {
-      } else if (s.needSets) {
+      } else if (s.needSets && (s.running || s.needDeform || s.exportDir)) {
         computeSets();
+      } else if (s.needSets) {
+        s.stage = "stopped";
       } else if (s.checkFeasibility && s.sets) {
         s.checkFeasibility = false;
         for (const ConstraintIssue& issue : checkConstraintFeasibility(s.mesh->topology, *s.sets, s.constraints)) {

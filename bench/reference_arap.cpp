@@ -84,7 +84,7 @@ double solvePart(const TriMesh& mesh, const std::vector<int>& faces, const Vec3&
   if (solver.info() != Eigen::Success) return 0.0;
 
   std::vector<Eigen::Matrix3d> rotations(faces.size());
-  std::vector<double> target(faces.size(), options.margin);
+  Eigen::VectorXd target = Eigen::VectorXd::Constant(static_cast<Eigen::Index>(faces.size()), options.margin);
   std::vector<char> constrained(faces.size(), 0);
   for (int it = 0; it < options.iterations; ++it) {
     Eigen::MatrixXd rhs = Eigen::MatrixXd::Zero(n, 3);

@@ -141,9 +141,10 @@ struct AlphaExpansionSolver::Impl {
 
   // Expansion scratch, reused by every expansion.
   std::unique_ptr<FlowGraph> graph;
-  std::vector<int> nodeOf, nodeFace, varCount, auxOf, switched, touched;
+  std::vector<int> nodeOf, nodeFace, varCount, auxOf, switched, forcedHard, touched;
   std::vector<uint8_t> nodeNoSeam;
-  std::vector<char> x;
+  std::vector<char> x, mustKeep;
+  std::vector<int> pinStack;
   std::vector<double> u0, u1;
 
   Impl(std::shared_ptr<const LabelingModel> m, const AlphaExpansionOptions& o)
@@ -158,6 +159,7 @@ struct AlphaExpansionSolver::Impl {
     varCount.assign(nl, 0);
     auxOf.assign(nl, -1);
     switched.assign(nl, 0);
+    forcedHard.assign(nl, 0);
     blockHard.assign(model->numBlocks, 0);
     blockSeam.assign(model->numBlocks, 0.0);
     blockStamp.assign(model->numBlocks, 0);
@@ -165,6 +167,7 @@ struct AlphaExpansionSolver::Impl {
     nodeFace.resize(model->maxLabelSize);
     nodeNoSeam.resize(model->maxLabelSize);
     x.resize(model->maxLabelSize);
+    mustKeep.assign(model->maxLabelSize, 0);
     updateScale();
   }
 
@@ -366,19 +369,22 @@ struct AlphaExpansionSolver::Impl {
   }
 
   /// The same bound, exact: edges touching the variables, labels all of whose
-  /// faces are variables, and infinite only if a hard edge could become
-  /// finite (both faces variables, or the variable's switch clears it). Also sets K for the cut: larger than any change of
+  /// faces are variables and whose removal adds no hard term (a face of it
+  /// next to a constant face with which alpha is forbidden), and infinite
+  /// only if a hard edge could become finite (both faces variables, or the
+  /// variable's switch clears it). Also sets K for the cut: larger than any change of
   /// the finite part this move can make (all touching edges become seams or
   /// stop being seams, the vanishing labels and alpha's cost), so that one
   /// hard term outweighs it, as in Energy::operator<. A K local to the move,
   /// rather than one over the whole problem, keeps the capacities within a
   /// few orders of magnitude of the edge lengths: exact enough in doubles and
   /// fast for the max-flow.
-  double fineGain(int alpha, int n) {
+  double fineGain(int alpha, int n, bool* anyFixable) {
     int64_t fixable = 0;  // hard edges this move could make finite
     double seam = 0.0, touching = 0.0;
     for (int i = 0; i < n; ++i) {
-      const int f = nodeFace[i];
+      const int f = nodeFace[i], b = labels[f];
+      const bool removable = varCount[b] == count[b];
       for (int k = model->adjOffset[f]; k < model->adjOffset[f + 1]; ++k) {
         const SeamEdge& e = model->edges[model->adjEdge[k]];
         const int g = other(e, f), j = nodeOf[g];
@@ -386,16 +392,75 @@ struct AlphaExpansionSolver::Impl {
         touching += e.length;
         const PairCost c = currentCost(e);
         if (c == kSeam) seam += e.length;
-        // With g a constant, f's switch is the only change this edge can see.
-        if (c == kHard && (j >= 0 || costAt(e, f, alpha, nodeNoSeam[i], labels[g], noSeam[g]) != kHard)) ++fixable;
+        if (j >= 0) {
+          fixable += c == kHard;  // both may switch: (alpha, alpha) costs nothing
+          continue;
+        }
+        // g keeps its label: f's switch is the only change this edge sees.
+        const bool hardAfter = costAt(e, f, alpha, nodeNoSeam[i], labels[g], noSeam[g]) == kHard;
+        fixable += c == kHard && !hardAfter;
+        if (c != kHard && hardAfter) {
+          mustKeep[i] = 1;  // see pinKeepers
+          if (removable) ++forcedHard[b];
+        }
       }
     }
-    double labelGain = 0.0;
+    // Removing label b switches all its faces, which adds forcedHard[b] hard
+    // terms; with nothing to fix that move raises the hard count.
+    double labelGain = 0.0, vanishing = 0.0;
     for (int b : touched)
-      if (varCount[b] == count[b]) labelGain += cost(b);
+      if (varCount[b] == count[b]) {
+        vanishing += cost(b);
+        if (fixable > 0 || forcedHard[b] == 0) labelGain += cost(b);
+      }
     const double alphaCost = count[alpha] == 0 ? cost(alpha) : 0.0;
-    K = 1.0 + 2.0 * (touching + labelGain + alphaCost);
+    K = 1.0 + 2.0 * (touching + vanishing + alphaCost);
+    *anyFixable = fixable > 0;
     return fixable > 0 ? HUGE_VAL : seam + labelGain - alphaCost;
+  }
+
+  /// Exact graph reduction when no hard term near the variables can be
+  /// removed (fineGain found none fixable): then a move that adds a hard term
+  /// cannot lower the energy, so an improving move keeps every face whose
+  /// switch would add one next to a constant (mustKeep, set by fineGain), and,
+  /// transitively, every variable g next to a kept face f where f keeping and
+  /// g switching is hard (Eq. 4 / Eq. 7 forbid that seam). Those faces become
+  /// constants; the cut then runs on the rest, typically a small fraction once
+  /// the labeling is valid. Returns the new number of variables.
+  int pinKeepers(int alpha, int n) {
+    std::vector<int>& stack = pinStack;
+    stack.clear();
+    for (int i = 0; i < n; ++i)
+      if (mustKeep[i]) stack.push_back(i);
+    while (!stack.empty()) {
+      const int i = stack.back(), f = nodeFace[i];
+      stack.pop_back();
+      for (int k = model->adjOffset[f]; k < model->adjOffset[f + 1]; ++k) {
+        const SeamEdge& e = model->edges[model->adjEdge[k]];
+        const int g = other(e, f), j = nodeOf[g];
+        if (j < 0 || mustKeep[j]) continue;
+        if (currentCost(e) != kHard && costAt(e, f, labels[f], noSeam[f], alpha, nodeNoSeam[j]) == kHard) {
+          mustKeep[j] = 1;
+          stack.push_back(j);
+        }
+      }
+    }
+    int m = 0;
+    for (int i = 0; i < n; ++i) {
+      const int f = nodeFace[i];
+      if (mustKeep[i]) {
+        mustKeep[i] = 0;
+        nodeOf[f] = -1;
+        --varCount[labels[f]];
+        continue;
+      }
+      nodeOf[f] = m;
+      nodeFace[m] = f;
+      nodeNoSeam[m] = nodeNoSeam[i];
+      ++m;
+    }
+    for (int b : touched) forcedHard[b] = 0;
+    return m;
   }
 
   // --- one expansion --------------------------------------------------------
@@ -417,11 +482,15 @@ struct AlphaExpansionSolver::Impl {
   }
 
   void releaseVariables(int n) {
-    for (int i = 0; i < n; ++i) nodeOf[nodeFace[i]] = -1;
+    for (int i = 0; i < n; ++i) {
+      nodeOf[nodeFace[i]] = -1;
+      mustKeep[i] = 0;
+    }
     for (int b : touched) {
       varCount[b] = 0;
       auxOf[b] = -1;
       switched[b] = 0;
+      forcedHard[b] = 0;
     }
     touched.clear();
   }
@@ -494,20 +563,6 @@ struct AlphaExpansionSolver::Impl {
       const double m = std::min(u0[i], u1[i]);
       graph->add_tweights(i, u1[i] - m, u0[i] - m);  // source side = keep (pays u0), sink side = alpha (pays u1)
     }
-    if (getenv("DUMPN") && nodes > atoi(getenv("DUMPN"))) {
-      static int dumped = 0;
-      if (!dumped++) {
-        FILE* fp = fopen("/tmp/alpha/graph.txt", "w");
-        fprintf(fp, "%d %d\n", nodes, n);
-        for (int i = 0; i < nodes; ++i) fprintf(fp, "%.17g %.17g\n", graph->get_trcap(i) > 0 ? graph->get_trcap(i) : 0.0, graph->get_trcap(i) < 0 ? -graph->get_trcap(i) : 0.0);
-        for (auto a = graph->get_first_arc(); a != graph->get_first_arc() + graph->get_arc_num(); a = graph->get_next_arc(graph->get_next_arc(a))) {
-          int i, j; graph->get_arc_ends(a, i, j);
-          fprintf(fp, "%d %d %.17g %.17g\n", i, j, graph->get_rcap(a), graph->get_rcap(graph->get_next_arc(a)));
-        }
-        fclose(fp);
-        fprintf(stderr, "dumped alpha %d nodes %d K %g\n", alpha, nodes, K);
-      }
-    }
     graph->maxflow();
     for (int i = 0; i < n; ++i) x[i] = graph->what_segment(i) == FlowGraph::SINK;
     ++stats.expansionsRun;
@@ -576,13 +631,29 @@ struct AlphaExpansionSolver::Impl {
 
   /// Expansion on alpha; returns the faces that switched (0 if rejected or skipped).
   int expand(int alpha, bool* skipped) {
-    const int n = collectVariables(alpha);
+    int n = collectVariables(alpha);
     int changed = 0;
-    if (n == 0 || (fineGain(alpha, n) <= eps && options.skipHopeless)) {
+    bool fixable = false;
+    double gain = n > 0 ? fineGain(alpha, n, &fixable) : 0.0;
+    if (n > 0 && (!fixable || getenv("PINALL")) && options.reduceGraph) {
+      n = pinKeepers(alpha, n);
+      gain = n > 0 ? fineGain(alpha, n, &fixable) : 0.0;
+    }
+    static long cnt[8];
+    if (getenv("TRACE")) {
+      int nrem = 0, nremF = 0; for (int b : touched) { nrem += varCount[b] == count[b] && varCount[b] > 0; }
+      (void)nremF;
+      cnt[0]++; if (n == 0) cnt[1]++; else if (gain <= eps) { cnt[2]++; if (nrem) cnt[3]++; }
+      if (cnt[0] % 1000 == 0) fprintf(stderr, "collected %ld n0 %ld gainfail %ld (with removable %ld)\n", cnt[0], cnt[1], cnt[2], cnt[3]);
+    }
+    if (n == 0 || (gain <= eps && options.skipHopeless)) {
       *skipped = true;
     } else {
+      const bool wasUsed = count[alpha] > 0;
+      int nrem = 0; for (int b : touched) nrem += varCount[b] == count[b] && varCount[b] > 0;
       cut(alpha, n);
       changed = acceptMove(alpha, n);
+      if (getenv("TRACE")) fprintf(stderr, "run %d used %d n %d removable %d gain %g changed %d K %g\n", alpha, wasUsed, n, nrem, gain, changed, K);
     }
     releaseVariables(n);
     return changed;

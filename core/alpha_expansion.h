@@ -52,6 +52,7 @@ struct Energy {
 struct AlphaExpansionOptions {
   int maxCycles = 50;          ///< upper bound on full passes over the labels
   bool skipHopeless = true;    ///< skip expansions whose gain bound cannot beat zero
+  bool reduceGraph = true;     ///< cut only faces that may switch in an improving move (exact, see pinKeepers)
 };
 
 /// Outcome of one `step()` (one alpha-expansion).

@@ -5,12 +5,14 @@
 //
 // Per part, alternating (Sec 6.4):
 //  * local step: per face the rotation R_t closest to the deformation of its
-//    edges (Eq. 11, the polar factor of S_t = sum_k w_k e'_k e_k^T). If it turns
-//    the normal so that d.(R_t n_t) < margin, R_t is composed with the shortest
+//    edges (Eq. 11, the polar factor of S_t = sum_k w_k e'_k e_k^T; S_t has
+//    rank 2, so it is closed form, see bestTriangleRotation). If it turns the
+//    normal so that d.(R_t n_t) < margin, R_t is composed with the shortest
 //    rotation that brings the normal back to d.n' = margin (Sec 6.3, Eq. 15).
 //  * global step: minimize Eq. 13 over the free vertices for fixed rotations,
 //    a Laplacian system factored once per part (its matrix only depends on the
-//    rest shape and on which vertices are fixed) and solved for 3 right-hand sides.
+//    rest shape and on which vertices are fixed) and solved for the 3
+//    coordinates in one pass over the factor.
 // The constraint acts on the rotation R'_t, not on the triangle the global step
 // fits to it (the approximation Sec 6.3 points out): with the plain rule a
 // constrained face settles somewhat below its target, pulled back by its

@@ -118,28 +118,39 @@ void crossingAngles(const Vec2& q, double phiShift, double limit, std::vector<do
   out.push_back(phi + a);
 }
 
-}  // namespace
+// The points' convex hull in makeFrame(d) coordinates and their height range along d.
+struct ProjectedHull {
+  std::vector<Vec2> hull;
+  double zlo = 0.0, zhi = 0.0;
+};
 
-BuildVolumePlacement placeInBuildVolume(const std::vector<Vec3>& points, const Vec3& d, const Vec3& size,
-                                        double tol) {
-  BuildVolumePlacement result;
-  if (points.empty()) return result.fits = true, result;
+ProjectedHull projectedHull(const std::vector<Vec3>& points, const Vec3& d) {
+  ProjectedHull out;
+  if (points.empty()) return out;
   const ProjectionFrame frame = makeFrame(d);
-  double zlo = std::numeric_limits<double>::infinity(), zhi = -zlo;
+  out.zlo = std::numeric_limits<double>::infinity(), out.zhi = -out.zlo;
   std::vector<Vec2> pts;
   pts.reserve(points.size());
   for (const Vec3& p : points) {
-    zlo = std::min(zlo, frame.height(p)), zhi = std::max(zhi, frame.height(p));
+    out.zlo = std::min(out.zlo, frame.height(p)), out.zhi = std::max(out.zhi, frame.height(p));
     pts.push_back(frame.project(p));
   }
-  const std::vector<Vec2> hull = convexHull(prefilterHull(pts));
+  out.hull = convexHull(prefilterHull(pts));
+  return out;
+}
+
+double hullWidth(const std::vector<Vec2>& hull, const Vec2& u) {
+  double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+  for (const Vec2& p : hull) lo = std::min(lo, p.dot(u)), hi = std::max(hi, p.dot(u));
+  return hi - lo;
+}
+
+BuildVolumePlacement placeHull(const ProjectedHull& ph, const Vec3& size, double tol) {
+  BuildVolumePlacement result;
+  const std::vector<Vec2>& hull = ph.hull;
+  if (hull.empty()) return result.fits = true, result;
   const double sx = size.x() * (1 + tol), sy = size.y() * (1 + tol);
-  auto width = [&](const Vec2& u) {
-    double lo = std::numeric_limits<double>::infinity(), hi = -lo;
-    for (const Vec2& p : hull) lo = std::min(lo, p.dot(u)), hi = std::max(hi, p.dot(u));
-    return hi - lo;
-  };
-  result.extent = {width({1, 0}), width({0, 1}), zhi - zlo};
+  result.extent = {hullWidth(hull, {1, 0}), hullWidth(hull, {0, 1}), ph.zhi - ph.zlo};
   if (result.extent.z() > size.z() * (1 + tol)) return result;
   if (hull.size() < 2) return result.fits = result.extent.x() <= sx && result.extent.y() <= sy, result;
 
@@ -168,12 +179,38 @@ BuildVolumePlacement placeInBuildVolume(const std::vector<Vec3>& points, const V
       if (wx <= sx && wy <= sy) {
         result.fits = true;
         result.angle = theta;
-        result.extent = {wx, wy, zhi - zlo};
+        result.extent = {wx, wy, ph.zhi - ph.zlo};
         return result;
       }
     }
   }
   return result;
+}
+
+// Unit direction of the hull edge that is flush with the minimum-area
+// enclosing rectangle (one side of it always is; rotating calipers, O(h)).
+Vec2 minAreaRectangleAxis(const std::vector<Vec2>& hull) {
+  const int h = static_cast<int>(hull.size());
+  if (h < 2) return {1.0, 0.0};
+  Vec2 best(1.0, 0.0);
+  double bestArea = std::numeric_limits<double>::infinity();
+  int hi = -1, lo = -1, back = -1;  // contacts: max along e, min along e, min along the outward normal
+  for (int i = 0; i < h; ++i) {
+    const Vec2 e = (hull[(i + 1) % h] - hull[i]).normalized(), n(e.y(), -e.x());
+    hi = hi < 0 ? argmaxSupport(hull, e) : advanceSupport(hull, hi, e);
+    lo = lo < 0 ? argmaxSupport(hull, -e) : advanceSupport(hull, lo, -e);
+    back = back < 0 ? argmaxSupport(hull, -n) : advanceSupport(hull, back, -n);
+    const double area = (hull[hi] - hull[lo]).dot(e) * (hull[i] - hull[back]).dot(n);
+    if (area < bestArea) bestArea = area, best = e;
+  }
+  return best;
+}
+
+}  // namespace
+
+BuildVolumePlacement placeInBuildVolume(const std::vector<Vec3>& points, const Vec3& d, const Vec3& size,
+                                        double tol) {
+  return placeHull(projectedHull(points, d), size, tol);
 }
 
 bool fitsBuildVolume(const std::vector<Vec3>& points, const Vec3& d, const Vec3& size, double tol) {
@@ -205,6 +242,7 @@ struct TrimContext {
 // A face in the set's frame: the bounding box of its vertices and its centroid.
 struct FaceBox {
   Vec3 lo, hi, centroid;
+  double area;
 };
 
 // Per-thread buffers for trimming, reused across sets and pieces.
@@ -213,7 +251,8 @@ struct TrimScratch {
   std::vector<int> vertexStamp;  // per mesh vertex: tag of the last collection
   int tag = 0;
   std::vector<int> parent, comp;
-  std::vector<FaceBox> boxes;    // per entry of the current piece
+  std::vector<std::array<Vec3, 3>> corners;  // per entry of the current piece: corners in makeFrame(d) coordinates
+  std::vector<FaceBox> boxes;                // per entry of the current piece, in the candidate frame
   std::vector<double> grid;
 };
 
@@ -288,40 +327,52 @@ void splitComponents(const TrimContext& c, const CandidateSet& set, const std::v
   for (size_t k = 0; k < comps.size(); ++k) (compMark[k] == 1 ? kept : left)->push_back(std::move(comps[k]));
 }
 
-// Sec 4.2's frame: rows X, Y (principal axes of the area-weighted projected
-// centroids, major first) and Z = d.
-Eigen::Matrix3d principalFrame(const TrimContext& c, const CandidateSet& set) {
+// One gather per trimming step: each entry's corners in makeFrame(d)
+// coordinates (u, v, height), so the candidate frames below are cheap
+// sequential rotations instead of repeated random reads of the vertices.
+void gatherCorners(const TrimContext& c, const CandidateSet& set, TrimScratch& s) {
   const ProjectionFrame frame = makeFrame(set.direction);
+  s.corners.resize(set.faces.size());
+  for (size_t i = 0; i < set.faces.size(); ++i)
+    for (int k = 0; k < 3; ++k) {
+      const Vec3& p = c.mesh.V[c.mesh.F[set.faces[i]][k]];
+      s.corners[i][k] = {frame.u.dot(p), frame.v.dot(p), frame.d.dot(p)};
+    }
+}
+
+// Sec 4.2's frame: X along the major principal axis of the area-weighted
+// projected centroids (in makeFrame(d) coordinates).
+Vec2 principalAxis(const TrimContext& c, const CandidateSet& set, const TrimScratch& s) {
   Vec2 mean = Vec2::Zero();
   double total = 0.0;
   Eigen::Matrix2d second = Eigen::Matrix2d::Zero();
-  for (int f : set.faces) {
-    const Face& t = c.mesh.F[f];
-    const Vec2 p = frame.project((c.mesh.V[t[0]] + c.mesh.V[t[1]] + c.mesh.V[t[2]]) / 3.0);
-    const double w = c.areas[f] + 1e-300;
+  for (size_t i = 0; i < set.faces.size(); ++i) {
+    const Vec3 centroid = (s.corners[i][0] + s.corners[i][1] + s.corners[i][2]) / 3.0;
+    const Vec2 p = centroid.head<2>();
+    const double w = c.areas[set.faces[i]] + 1e-300;
     mean += w * p, total += w, second += w * p * p.transpose();
   }
   mean /= total;
   const Eigen::Matrix2d cov = second / total - mean * mean.transpose();
-  const Vec2 major = Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d>(cov).eigenvectors().col(1);
-  Eigen::Matrix3d r;
-  const Vec3 x = (major.x() * frame.u + major.y() * frame.v).normalized();
-  r.row(0) = x.transpose();
-  r.row(1) = frame.d.cross(x).transpose();
-  r.row(2) = frame.d.transpose();
-  return r;
+  return Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d>(cov).eigenvectors().col(1).normalized();
 }
 
-// Fills s.boxes for the set in frame r and returns the set's box {lo, hi}.
-std::array<Vec3, 2> frameBoxes(const TrimContext& c, const CandidateSet& set, const Eigen::Matrix3d& r,
-                               TrimScratch& s) {
+// Fills s.boxes in the frame X = axis, Y = d x X (both in makeFrame(d)
+// coordinates), Z = d, and returns the set's box {lo, hi}.
+std::array<Vec3, 2> frameBoxes(const TrimContext& c, const CandidateSet& set, const Vec2& axis, TrimScratch& s) {
+  const Vec2 perp(-axis.y(), axis.x());
   s.boxes.resize(set.faces.size());
   Vec3 lo = Vec3::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
   for (size_t i = 0; i < set.faces.size(); ++i) {
-    const Face& t = c.mesh.F[set.faces[i]];
-    const Vec3 a = r * c.mesh.V[t[0]], b = r * c.mesh.V[t[1]], d = r * c.mesh.V[t[2]];
     FaceBox& box = s.boxes[i];
-    box.lo = a.cwiseMin(b).cwiseMin(d), box.hi = a.cwiseMax(b).cwiseMax(d), box.centroid = (a + b + d) / 3.0;
+    Vec3 q[3];
+    for (int k = 0; k < 3; ++k) {
+      const Vec3& p = s.corners[i][k];
+      q[k] = {axis.dot(p.head<2>()), perp.dot(p.head<2>()), p.z()};
+    }
+    box.lo = q[0].cwiseMin(q[1]).cwiseMin(q[2]), box.hi = q[0].cwiseMax(q[1]).cwiseMax(q[2]);
+    box.centroid = (q[0] + q[1] + q[2]) / 3.0;
+    box.area = c.areas[set.faces[i]];
     lo = lo.cwiseMin(box.lo), hi = hi.cwiseMax(box.hi);
   }
   return {lo, hi};
@@ -349,7 +400,7 @@ AxisGrid axisGrid(double lo, double extent, double limit, const BuildVolumeOptio
 
 // Sec 4.2 "dynamic programming": face areas binned by centroid, 3D prefix
 // sums, and every admissible cuboid position read in O(1).
-Window bestWindow(const TrimContext& c, const CandidateSet& set, const std::array<Vec3, 2>& extent,
+Window bestWindow(const TrimContext& c, const std::array<Vec3, 2>& extent,
                   const Vec3& limits, TrimScratch& s) {
   AxisGrid g[3];
   for (int a = 0; a < 3; ++a) g[a] = axisGrid(extent[0][a], extent[1][a] - extent[0][a], limits[a], c.options);
@@ -361,13 +412,15 @@ Window bestWindow(const TrimContext& c, const CandidateSet& set, const std::arra
   const int64_t sx = nx + 1, sy = ny + 1;
   auto at = [&](int64_t i, int64_t j, int64_t k) -> double& { return s.grid[(k * sy + j) * sx + i]; };
   s.grid.assign(sx * sy * (nz + 1), 0.0);
-  for (size_t e = 0; e < set.faces.size(); ++e) {
+  const Vec3 inv(1.0 / g[0].step, 1.0 / g[1].step, 1.0 / g[2].step);
+  for (const FaceBox& box : s.boxes) {
     int64_t idx[3];
     for (int a = 0; a < 3; ++a) {
-      const double t = (s.boxes[e].centroid[a] - g[a].origin) / g[a].step;
-      idx[a] = g[a].cells == 1 ? 0 : std::clamp<int64_t>(static_cast<int64_t>(std::floor(t)), 0, g[a].cells - 1);
+      // Centroids lie at or above the origin, so truncation is floor here.
+      const double t = (box.centroid[a] - g[a].origin) * inv[a];
+      idx[a] = g[a].cells == 1 ? 0 : std::clamp<int64_t>(static_cast<int64_t>(t), 0, g[a].cells - 1);
     }
-    at(idx[0] + 1, idx[1] + 1, idx[2] + 1) += c.areas[set.faces[e]];
+    at(idx[0] + 1, idx[1] + 1, idx[2] + 1) += box.area;
   }
   for (int64_t k = 1; k <= nz; ++k)
     for (int64_t j = 1; j <= ny; ++j)
@@ -402,18 +455,35 @@ std::vector<char> insideBox(const TrimScratch& s, const Window& w, const Vec3& l
   return inside;
 }
 
+double keptArea(const TrimScratch& s, const std::vector<char>& mark) {
+  double area = 0.0;
+  for (size_t i = 0; i < mark.size(); ++i)
+    if (mark[i]) area += s.boxes[i].area;
+  return area;
+}
+
 // Marks for one trimming step: 1 = stays (in the best cuboid), 0 = leaves and
 // is trimmed again, 2 = cannot fit the volume on its own in this direction.
-std::vector<char> trimOnce(const TrimContext& c, const CandidateSet& set, TrimScratch& s) {
+// Candidate frames: the principal axes (Sec 4.2) and the minimum-area
+// rectangle of the projected hull, which is exact for boxy parts where PCA is
+// thrown off slightly by the triangulation; each with both X/Y assignments.
+// The winner keeps the most area in whole faces, not just binned centroids.
+std::vector<char> trimOnce(const TrimContext& c, const CandidateSet& set, const ProjectedHull& hull, TrimScratch& s) {
   const BuildVolumeOptions& o = c.options;
-  const Eigen::Matrix3d r = principalFrame(c, set);
-  const std::array<Vec3, 2> extent = frameBoxes(c, set, r, s);
-  const Vec3 limits[2] = {o.size, Vec3(o.size.y(), o.size.x(), o.size.z())};  // both X/Y assignments
-  Window w[2];
-  for (int k = 0; k < 2; ++k) w[k] = bestWindow(c, set, extent, limits[k], s);
-  const int pick = w[1].area > w[0].area ? 1 : 0;
-  std::vector<char> mark = insideBox(s, w[pick], limits[pick], o.tolerance);
-  if (std::find(mark.begin(), mark.end(), 1) != mark.end()) return mark;
+  gatherCorners(c, set, s);
+  const Vec2 axes[2] = {principalAxis(c, set, s), minAreaRectangleAxis(hull.hull)};
+  const Vec3 limits[2] = {o.size, Vec3(o.size.y(), o.size.x(), o.size.z())};
+  std::vector<char> mark;
+  double best = -1.0;
+  for (const Vec2& axis : axes) {
+    const std::array<Vec3, 2> extent = frameBoxes(c, set, axis, s);
+    for (const Vec3& limit : limits) {
+      std::vector<char> inside = insideBox(s, bestWindow(c, extent, limit, s), limit, o.tolerance);
+      const double area = keptArea(s, inside);
+      if (area > best) best = area, mark = std::move(inside);
+    }
+  }
+  if (best > 0.0 || std::find(mark.begin(), mark.end(), 1) != mark.end()) return mark;
   // No face lies wholly in the best cuboid (faces as large as the volume):
   // make progress with the largest face that fits on its own.
   int chosen = -1;
@@ -435,13 +505,14 @@ std::vector<CandidateSet> trimSet(const TrimContext& c, CandidateSet set, TrimSc
   while (!work.empty()) {
     CandidateSet piece = std::move(work.front());
     work.pop_front();
-    if (fitsBuildVolume(pieceVertices(c.mesh, piece.faces, s), piece.direction, c.options.size, c.options.tolerance)) {
+    const ProjectedHull hull = projectedHull(pieceVertices(c.mesh, piece.faces, s), piece.direction);
+    if (placeHull(hull, c.options.size, c.options.tolerance).fits) {
       out.push_back(std::move(piece));
       continue;
     }
     // Kept components lie in one cuboid, so each fits; the rest is trimmed again.
     left.clear();
-    splitComponents(c, piece, trimOnce(c, piece, s), s, &out, &left);
+    splitComponents(c, piece, trimOnce(c, piece, hull, s), s, &out, &left);
     for (CandidateSet& l : left) work.push_back(std::move(l));
   }
   return out;

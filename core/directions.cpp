@@ -94,34 +94,44 @@ namespace {
 // Per-thread buffers for one direction's component search, reused across directions.
 struct ComponentScratch {
   std::vector<char> front;
-  std::vector<int> stamp;  // direction index + 1 of the last visit; avoids clearing
-  std::vector<int> stack;
+  std::vector<int> parent;   // union-find over faces
+  std::vector<double> area;  // component area, at each root
 };
 
-double largestComponentArea(const TriMesh& mesh, const MeshTopology& topo, const std::vector<double>& areas,
-                            const std::vector<Vec3>& normals, const Vec3& d, int tag, ComponentScratch& s) {
-  const int nf = mesh.numFaces();
+int findRoot(std::vector<int>& parent, int x) {
+  while (parent[x] != x) x = parent[x] = parent[parent[x]];  // path halving
+  return x;
+}
+
+// Union-find in face order rather than a BFS: sequential memory access, which
+// is what makes 600 directions x 400k faces cheap.
+double largestComponentArea(const MeshTopology& topo, const std::vector<double>& areas,
+                            const std::vector<Vec3>& normals, const Vec3& d, ComponentScratch& s) {
+  const int nf = static_cast<int>(areas.size());
   // A score, not a constraint: the plain sign of d.n is accurate enough here
   // (buildCandidateSets decides (C1) exactly).
   for (int f = 0; f < nf; ++f) s.front[f] = d.dot(normals[f]) >= 0.0;
-  double best = 0.0;
-  for (int seed = 0; seed < nf; ++seed) {
-    if (!s.front[seed] || s.stamp[seed] == tag) continue;
-    double area = 0.0;
-    s.stamp[seed] = tag;
-    s.stack.push_back(seed);
-    while (!s.stack.empty()) {
-      const int f = s.stack.back();
-      s.stack.pop_back();
-      area += areas[f];
-      for (int g : topo.faceNeighbors[f])
-        if (g >= 0 && s.front[g] && s.stamp[g] != tag) {
-          s.stamp[g] = tag;
-          s.stack.push_back(g);
-        }
+  for (int f = 0; f < nf; ++f) {
+    s.parent[f] = f;
+    if (!s.front[f]) continue;
+    int root = f;
+    for (int g : topo.faceNeighbors[f]) {
+      if (g < 0 || g > f || !s.front[g]) continue;
+      const int r = findRoot(s.parent, g);
+      if (r == root) continue;
+      s.parent[std::max(r, root)] = std::min(r, root);
+      root = std::min(r, root);
     }
-    best = std::max(best, area);
+    s.parent[f] = root;
   }
+  std::fill(s.area.begin(), s.area.end(), 0.0);
+  double best = 0.0;
+  for (int f = 0; f < nf; ++f)
+    if (s.front[f]) {
+      const int r = findRoot(s.parent, f);
+      s.area[r] += areas[f];
+      best = std::max(best, s.area[r]);
+    }
   return best;
 }
 
@@ -138,7 +148,8 @@ std::vector<double> largestFrontComponentArea(const TriMesh& mesh, const MeshTop
   tbb::enumerable_thread_specific<ComponentScratch> scratch([nf] {
     ComponentScratch s;
     s.front.resize(nf);
-    s.stamp.assign(nf, 0);
+    s.parent.resize(nf);
+    s.area.resize(nf);
     return s;
   });
   std::atomic<int> done{0};
@@ -146,11 +157,32 @@ std::vector<double> largestFrontComponentArea(const TriMesh& mesh, const MeshTop
     ComponentScratch& s = scratch.local();
     for (size_t i = r.begin(); i != r.end(); ++i) {
       progress.checkCancel();
-      score[i] = largestComponentArea(mesh, topo, areas, normals, dirs[i], static_cast<int>(i) + 1, s);
+      score[i] = largestComponentArea(topo, areas, normals, dirs[i], s);
       progress.report("direction scores", double(++done) / dirs.size());
     }
   });
   return score;
+}
+
+std::vector<Vec3> sampleSymmetricDirections(int count) {
+  const int half = (std::max(0, count) + 1) / 2;
+  std::vector<Vec3> dirs;
+  dirs.reserve(2 * half + 6);
+  const double goldenAngle = M_PI * (3.0 - std::sqrt(5.0));
+  for (int i = 0; i < half; ++i) {
+    // Equal-area bands of the hemisphere z in (0, 1); no sample on the equator,
+    // so d and -d are always distinct.
+    const double z = 1.0 - (i + 0.5) / half;
+    const double r = std::sqrt(std::max(0.0, 1.0 - z * z));
+    const double phi = goldenAngle * i;
+    dirs.push_back(Vec3(r * std::cos(phi), r * std::sin(phi), z).normalized());
+  }
+  for (int i = 0; i < half; ++i) dirs.push_back(-dirs[i]);
+  for (int axis = 0; axis < 3; ++axis) {
+    dirs.push_back(Vec3::Unit(axis));
+    dirs.push_back(-Vec3::Unit(axis));
+  }
+  return dirs;
 }
 
 }  // namespace parting

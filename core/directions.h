@@ -44,4 +44,12 @@ std::vector<double> largestFrontComponentArea(const TriMesh& mesh, const MeshTop
                                               const std::vector<double>& areas, const std::vector<Vec3>& normals,
                                               const std::vector<Vec3>& dirs, const Progress& progress = {});
 
+/// Antipodally symmetric near-uniform directions: a spherical Fibonacci lattice
+/// on the upper hemisphere, its mirror image -d, and the six axis directions
+/// (count + 6 in all, count rounded up to even). Mold pieces are pulled in
+/// opposite directions in the commonest case (a two-piece mold splits along the
+/// silhouette of d and -d), and scanned or modelled meshes are often aligned
+/// with an axis; an unsymmetric sampling has neither exactly.
+std::vector<Vec3> sampleSymmetricDirections(int count);
+
 }  // namespace parting

@@ -1,7 +1,7 @@
 // Candidate face sets (Sec 4, 4.1). Per direction the work is linear in the
 // face count, whatever the number of front components k:
-//  1. one sweep labels the edge-connected components of front faces (d.n >= 0)
-//     and of back faces together: the "nodes";
+//  1. one union-find sweep in face order labels the edge-connected components
+//     of front faces (d.n >= 0) and of back faces together: the "nodes";
 //  2. nodes touching across a mesh edge form a small bipartite node graph;
 //  3. the complement F \ L_j of set j is that graph without node j, so its
 //     components are what removing j leaves: one DFS with low-links

@@ -64,9 +64,14 @@ class FrontFaceTest {
 };
 
 /// Candidate sets for the given directions, before occlusion marking (only
-/// kFlipped is set). `normals` and `areas` are the unit-cube mesh's per-face
-/// values. Directions are processed in parallel; the result does not depend on
-/// the thread count. Throws Cancelled if progress.cancel is raised.
+/// kFlipped is set). `mesh` is the unit-cube mesh (gamma is in its units);
+/// directions need not be unit (each set stores the normalized one). Sets come
+/// in direction order, then by smallest face; with `deduplicate`, of several
+/// identical face lists only the one with the least flipped projected area,
+/// then the largest smallest d.n over its own front faces, then the earliest
+/// is kept. O(#F) per direction whatever the number of components; directions
+/// are processed in parallel and the result does not depend on the thread
+/// count. Throws Cancelled if progress.cancel is raised.
 std::vector<CandidateSet> buildCandidateSets(const TriMesh& mesh, const MeshTopology& topo,
                                              const std::vector<Vec3>& directions, const FaceSetOptions& options = {},
                                              const Progress& progress = {});

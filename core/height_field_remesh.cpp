@@ -85,7 +85,7 @@ class PartRemesher {
 
   /// Deletes the violating faces and grows/triangulates their regions.
   /// Returns false when the part has nothing to remesh.
-  bool run(const std::vector<int>& partFaces);
+  bool run(const std::vector<int>& partFaces, const Progress& progress);
   /// Marks a region as failed (restoring its faces) and re-settles the others.
   void fail(size_t region, const std::string& reason);
   const std::vector<Region>& regions() const { return regions_; }
@@ -94,6 +94,7 @@ class PartRemesher {
 
  private:
   bool remeshable(int f) const;
+  void projectPart();
   bool inRegion(int g) const { return g >= 0 && facePart_[g] == part_ && deleted_[g]; }
   std::vector<Region> findRegions();
   void triangulate(Region& r) const;
@@ -116,7 +117,7 @@ class PartRemesher {
   const RemeshOptions& options_;
   std::vector<char>& deleted_;
   std::vector<int> partFaces_;
-  std::vector<Vec2> points_;    // projection of every mesh vertex (only this part's are used)
+  std::vector<Vec2> points_;    // projection of every mesh vertex (only this part's are set); empty between calls
   std::vector<int> violating_;  // the faces that had to go, sorted
   std::vector<Region> regions_;
 };
@@ -129,19 +130,24 @@ bool PartRemesher::remeshable(int f) const {
   return dn < options_.margin && std::abs(dn) > options_.verticalTolerance;
 }
 
-bool PartRemesher::run(const std::vector<int>& partFaces) {
+void PartRemesher::projectPart() {
+  points_.assign(mesh_.V.size(), Vec2::Zero());
+  for (const int f : partFaces_)
+    for (const int v : mesh_.F[f]) points_[v] = frame_.project(mesh_.V[v]);
+}
+
+bool PartRemesher::run(const std::vector<int>& partFaces, const Progress& progress) {
   partFaces_ = partFaces;
   for (const int f : partFaces_)
     if (remeshable(f)) violating_.push_back(f);
   if (violating_.empty()) return false;
-  points_.assign(mesh_.V.size(), Vec2::Zero());
-  for (const int f : partFaces_)
-    for (const int v : mesh_.F[f]) points_[v] = frame_.project(mesh_.V[v]);
+  projectPart();
   for (const int f : violating_) deleted_[f] = 1;
 
   // Round r checks every region grown r times; regions that pass stay as they
   // are, the others grow by one ring (merging where they meet).
   for (int round = 0;; ++round) {
+    progress.checkCancel();
     regions_ = findRegions();
     for (Region& r : regions_) triangulate(r);
     checkOverlaps(regions_);
@@ -156,6 +162,7 @@ bool PartRemesher::run(const std::vector<int>& partFaces) {
   for (Region& r : regions_)
     if (!r.ok) restore(r, r.reason);
   settle();
+  points_ = {};  // parts stay alive until all are done: do not hold #V points each
   return true;
 }
 
@@ -497,7 +504,9 @@ void PartRemesher::settle() {
 
 void PartRemesher::fail(size_t region, const std::string& reason) {
   restore(regions_[region], reason);
+  projectPart();
   settle();
+  points_ = {};
 }
 
 std::vector<std::string> PartRemesher::failureLines() const {
@@ -572,7 +581,7 @@ RemeshResult remeshHeightField(const TriMesh& deformed, const MeshTopology& topo
   tbb::parallel_for(0, numParts, [&](int p) {
     progress.checkCancel();
     parts[p] = std::make_unique<PartRemesher>(deformed, topo, adj, facePart, p, partDirection[p], options, deleted);
-    active[p] = parts[p]->run(partFaces[p]);
+    active[p] = parts[p]->run(partFaces[p], progress);
   });
   std::vector<std::unique_ptr<PartRemesher>> used;
   for (int p = 0; p < numParts; ++p)

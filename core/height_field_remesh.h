@@ -1,13 +1,23 @@
 // Height-field remeshing (Sec 6.4): the fallback that removes the (C1)
 // violations the deformation leaves. Per part, the faces that still face away
-// from the part's direction are deleted; each connected deleted region is
-// grown by rings of neighbouring faces of the same part until its boundary
-// polygon, projected along d, is simple, counter-clockwise seen from +d, not
-// overlapped by the remaining faces and bounds a disk; the polygon is then
-// triangulated in the projection plane (constrained Delaunay, CGAL) with its
-// own vertices only, so the new faces keep the boundary heights and all face
-// +d. Part boundary edges are never removed (regions do not cross them), so
-// neighbouring parts stay watertight.
+// from the part's direction are deleted; each edge-connected deleted region
+// is grown by vertex rings of faces of the same part until
+//  (a) its boundary cycles, projected along d, are simple together and no two
+//      of their vertices project to the same point,
+//  (b) no remaining face of the part overlaps the region's new faces, nor do
+//      the new faces of two regions overlap, in projection,
+//  (c) the projected cycles bound a region the way the deleted faces did: an
+//      outer cycle counter-clockwise seen from +d, possibly with holes (a ring
+//      of faces around an island, e.g. along a seam) and touching itself at
+//      vertices, so that the new faces meet the surviving ones consistently.
+// The region is then triangulated in the projection plane (constrained
+// Delaunay, CGAL, Epick) with the cycles' vertices only: no new vertices, the
+// boundary keeps its heights, every new face has d.n > 0. A new edge that
+// already exists outside the region (a one-face notch of the neighbouring
+// part) is flipped away or the region grows. Part boundary edges are never
+// removed (regions do not cross them), so neighbouring parts stay watertight.
+// The paper lifts new vertices by interpolation; without Steiner points there
+// are none to lift.
 #pragma once
 
 #include "core/mesh.h"

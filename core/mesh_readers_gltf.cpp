@@ -27,6 +27,12 @@ struct GltfContext {
   long skippedPrimitives = 0;
 };
 
+const tinygltf::Accessor& accessor(const GltfContext& g, int index) {
+  if (index < 0 || index >= static_cast<int>(g.model.accessors.size()))
+    throw InputError(g.path, "glTF accessor index " + std::to_string(index) + " out of range");
+  return g.model.accessors[index];
+}
+
 // Checked pointer to element i of an accessor, `size` bytes wide.
 const unsigned char* accessorElement(const GltfContext& g, const tinygltf::Accessor& a, size_t i, size_t size) {
   if (a.sparse.isSparse) throw InputError(g.path, "sparse glTF accessors are not supported");
@@ -50,7 +56,7 @@ std::vector<int> readIndices(const GltfContext& g, const tinygltf::Primitive& pr
     std::iota(indices.begin(), indices.end(), 0);
     return indices;
   }
-  const tinygltf::Accessor& a = g.model.accessors.at(static_cast<size_t>(prim.indices));
+  const tinygltf::Accessor& a = accessor(g, prim.indices);
   const int type = a.componentType;
   const size_t size = type == TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE    ? 1
                       : type == TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT ? 2
@@ -96,7 +102,7 @@ void addPrimitive(GltfContext& g, const tinygltf::Primitive& prim, const Eigen::
     ++g.skippedPrimitives;
     return;
   }
-  const tinygltf::Accessor& a = g.model.accessors.at(static_cast<size_t>(position->second));
+  const tinygltf::Accessor& a = accessor(g, position->second);
   if (a.type != TINYGLTF_TYPE_VEC3 || a.componentType != TINYGLTF_COMPONENT_TYPE_FLOAT)
     throw InputError(g.path, "glTF POSITION accessor is not float VEC3");
   const int base = g.soup.numVertices();

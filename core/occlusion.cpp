@@ -16,6 +16,8 @@
 #include <cmath>
 #include <limits>
 #include <string>
+#include <memory>
+#include <chrono>
 #include <cstdio>
 #include <cstdlib>
 
@@ -24,6 +26,12 @@ namespace parting {
 namespace {
 struct DebugCounters { std::atomic<int64_t> simpleEntries{0}, otherEntries{0}, back{0}, dirty{0}, query{0}, projectedAll{0}, segs{0}; };
 DebugCounters dbg;
+std::atomic<int64_t> phaseNs[12];
+struct PhaseTimer {
+  int phase; std::chrono::steady_clock::time_point t0 = std::chrono::steady_clock::now();
+  explicit PhaseTimer(int p) : phase(p) {}
+  ~PhaseTimer() { phaseNs[phase] += std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now() - t0).count(); }
+};
 
 /// A face counts as "front" for the shortcut only when d.A_f exceeds this
 /// fraction of its magnitude scale; then its projected 2D triangle is surely
@@ -76,14 +84,16 @@ struct Scratch {
   std::vector<int> next, order, stack;
   std::vector<char> visited;
   std::vector<AngularItem> items;
-  std::vector<Face> tris, front, back;
-  std::vector<int> triEntry, frontEntry, backEntry;
-  std::vector<char> hitFront, hitBack, isAgainst;
+  std::vector<Face> tris, back;
+  std::vector<int> backEntry;
+  std::vector<char> hitBack, isAgainst;
+  std::vector<int> found;
   std::vector<uint8_t> contact;   ///< per entry: SegmentQuery contact bits, kDegenerate
   std::vector<int> region, queue;
   std::vector<std::pair<int, int>> pairs;
   OverlapScratch overlap;
   SegmentQuery boundaryQuery;
+  TriangleQuery faceQuery;
 };
 
 /// Everything one set's marking needs.
@@ -320,6 +330,42 @@ void markFull(SetContext& c) {
 constexpr uint8_t kDegenerate = 16;  ///< contact bit: zero projected area (overlaps nothing)
 constexpr uint8_t kNoRegion = SegmentQuery::kInterior | kDegenerate;
 
+/// Indexes all faces of the set (projected) in s.faceQuery, entry order.
+void indexFaces(SetContext& c) {
+  Scratch& s = c.s;
+  s.tris.clear();
+  for (int f : c.set.faces) {
+    c.projectFace(f);
+    s.tris.push_back(c.mesh.F[f]);
+  }
+  s.faceQuery.build(s.proj, s.tris);
+}
+
+/// Contact bits per entry: which faces' interiors (kInterior) and edges
+/// (kEdge0 << k) a projected boundary segment meets; kDegenerate for zero area.
+void findBoundaryContacts(SetContext& c) {
+  Scratch& s = c.s;
+  const size_t n = c.set.faces.size();
+  s.contact.assign(n, 0);
+  for (size_t i = 0; i < n; ++i)
+    if (s.faceQuery.sign(static_cast<int>(i)) == 0) s.contact[i] = kDegenerate;
+  for (const auto& seg : s.segments) {
+    const Vec2 &p = s.proj[seg[0]], &q = s.proj[seg[1]];
+    s.found.clear();
+    s.faceQuery.candidates(p.cwiseMin(q), p.cwiseMax(q), s.found);
+    for (int i : s.found) {
+      const Face& t = s.tris[i];
+      const Vec2 &a = s.proj[t[0]], &b = s.proj[t[1]], &e = s.proj[t[2]];
+      if (!(s.contact[i] & SegmentQuery::kInterior) && segmentMeetsTriangleInterior(p, q, a, b, e))
+        s.contact[i] |= SegmentQuery::kInterior;
+      const Vec2* corner[3] = {&a, &b, &e};
+      for (int k = 0; k < 3; ++k)
+        if (!(s.contact[i] & (SegmentQuery::kEdge0 << k)) && segmentsIntersect2D(*corner[k], *corner[(k + 1) % 3], p, q))
+          s.contact[i] |= static_cast<uint8_t>(SegmentQuery::kEdge0 << k);
+    }
+  }
+}
+
 /// A point strictly inside face f's projection, if its centroid is one.
 bool interiorPoint(const SetContext& c, int f, Vec2* p) {
   const Face& t = c.mesh.F[f];
@@ -331,13 +377,13 @@ bool interiorPoint(const SetContext& c, int f, Vec2* p) {
 }
 
 /// Grows the region of entry `seed` over faces whose interiors and shared
-/// edges meet no boundary segment; returns its entries in s.queue[from..].
-void growRegion(SetContext& c, int seed, int id, size_t from) {
+/// edges meet no boundary segment; leaves its entries in s.queue.
+void growRegion(SetContext& c, int seed, int id) {
   Scratch& s = c.s;
   s.region[seed] = id;
-  s.queue.resize(from);
+  s.queue.clear();
   s.queue.push_back(seed);
-  for (size_t q = from; q < s.queue.size(); ++q) {
+  for (size_t q = 0; q < s.queue.size(); ++q) {
     const int i = s.queue[q], f = c.set.faces[i];
     for (int k = 0; k < 3; ++k) {
       if (s.contact[i] & (SegmentQuery::kEdge0 << k)) continue;
@@ -352,29 +398,20 @@ void growRegion(SetContext& c, int seed, int id, size_t from) {
 
 /// The winding number s(p) is constant on a region of faces that no boundary
 /// segment enters (it changes only across the boundary), and c(p) >= s(p):
-/// a region with s >= 2 is occluded throughout. Faces entered by the boundary
-/// ("dirty") are left to the exact pair test. Sets the dirty entries in isAgainst.
+/// a region with s >= 2 is occluded throughout. Faces the boundary enters
+/// ("dirty") are left to the exact pair tests: sets isAgainst for them.
 void markByWinding(SetContext& c) {
   Scratch& s = c.s;
   const int n = static_cast<int>(c.set.faces.size());
-  for (int f : c.set.faces) c.projectFace(f);
+  findBoundaryContacts(c);
+  PhaseTimer t6(6);
   s.boundaryQuery.build(s.proj, s.segments);
-  s.contact.resize(n);
-  for (int i = 0; i < n; ++i) {
-    const int f = c.set.faces[i];
-    const Face& t = c.mesh.F[f];
-    s.contact[i] = s.boundaryQuery.triangleContact(t);
-    // Faces clearly facing d are counter-clockwise; only the others can be degenerate.
-    if (!(c.frame.d.dot(c.data.areaVector[f]) > c.data.frontSlack[f]) &&
-        orientation2D(s.proj[t[0]], s.proj[t[1]], s.proj[t[2]]) == 0)
-      s.contact[i] = kDegenerate;
-    if (s.contact[i] & SegmentQuery::kInterior) s.isAgainst[i] = 1, ++dbg.dirty;
-  }
   s.region.assign(n, -1);
   int regions = 0;
   for (int seed = 0; seed < n; ++seed) {
+    if (s.contact[seed] & SegmentQuery::kInterior) s.isAgainst[seed] = 1;
     if (s.region[seed] >= 0 || (s.contact[seed] & kNoRegion)) continue;
-    growRegion(c, seed, regions++, 0);
+    growRegion(c, seed, regions++);
     Vec2 p;
     bool found = false;
     for (size_t q = 0; q < s.queue.size() && !found; ++q) found = interiorPoint(c, c.set.faces[s.queue[q]], &p);
@@ -387,44 +424,37 @@ void markByWinding(SetContext& c) {
 }
 
 /// Exact pair tests where the winding argument does not decide: every pair
-/// with a back face (d.n < 0 or nearly 0) or a dirty face ("against") is
-/// tested; pairs of two other faces cannot overlap outside regions with s >= 2.
-void markAgainstBackAndDirty(SetContext& c) {
+/// with an "against" face (back: d.n < 0 or nearly 0; dirty) is tested once;
+/// pairs of two other faces cannot overlap outside regions with s >= 2.
+void markAgainstPairs(SetContext& c) {
   Scratch& s = c.s;
-  const Vec3& d = c.frame.d;
-  const size_t n = c.set.faces.size();
-  s.front.clear(), s.back.clear(), s.frontEntry.clear(), s.backEntry.clear();
-  for (size_t i = 0; i < n; ++i) {
-    const int f = c.set.faces[i];
-    if (!s.isAgainst[i] && d.dot(c.data.areaVector[f]) > c.data.frontSlack[f]) continue;
-    s.isAgainst[i] = 1;
-    c.projectFace(f);
-    s.back.push_back(c.mesh.F[f]);
-    s.backEntry.push_back(static_cast<int>(i));
+  const int n = static_cast<int>(c.set.faces.size());
+  for (int a = 0; a < n; ++a) {
+    if (!s.isAgainst[a] || s.faceQuery.sign(a) == 0) continue;
+    const Face& t = s.tris[a];
+    const Vec2 &p0 = s.proj[t[0]], &p1 = s.proj[t[1]], &p2 = s.proj[t[2]];
+    s.found.clear();
+    s.faceQuery.candidates(p0.cwiseMin(p1).cwiseMin(p2), p0.cwiseMax(p1).cwiseMax(p2), s.found);
+    for (int j : s.found) {
+      if (j == a || (s.isAgainst[j] && j < a)) continue;  // each pair once
+      if ((c.set.flags[a] & kOccluded) && (c.set.flags[j] & kOccluded)) continue;
+      if (!s.faceQuery.overlaps(t, s.faceQuery.sign(a), j)) continue;
+      c.set.flags[a] |= kOccluded;
+      c.set.flags[j] |= kOccluded;
+    }
   }
-  dbg.back += s.back.size();
-  if (s.back.empty()) return;
-  Vec2 lo = Vec2::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
-  for (const Face& t : s.back)
-    for (int v : t) lo = lo.cwiseMin(s.proj[v]), hi = hi.cwiseMax(s.proj[v]);
-  for (size_t i = 0; i < n; ++i) {
-    if (s.isAgainst[i]) continue;
+}
+
+/// Flags the back faces (d.A_f not clearly positive) as "against"; returns their count.
+int flagBackFaces(SetContext& c) {
+  int count = 0;
+  for (size_t i = 0; i < c.set.faces.size(); ++i) {
     const int f = c.set.faces[i];
-    c.projectFace(f);
-    const Face& t = c.mesh.F[f];
-    const Vec2 &a = s.proj[t[0]], &b = s.proj[t[1]], &p = s.proj[t[2]];
-    if (std::max({a.x(), b.x(), p.x()}) <= lo.x() || std::min({a.x(), b.x(), p.x()}) >= hi.x() ||
-        std::max({a.y(), b.y(), p.y()}) <= lo.y() || std::min({a.y(), b.y(), p.y()}) >= hi.y())
-      continue;
-    s.front.push_back(t);
-    s.frontEntry.push_back(static_cast<int>(i));
+    if (c.frame.d.dot(c.data.areaVector[f]) > c.data.frontSlack[f]) continue;
+    c.s.isAgainst[i] = 1;
+    ++count;
   }
-  dbg.query += s.front.size();
-  markOverlappingTriangles(s.proj, s.front, s.back, true, s.overlap, s.hitFront, s.hitBack);
-  for (size_t i = 0; i < s.front.size(); ++i)
-    if (s.hitFront[i]) c.set.flags[s.frontEntry[i]] |= kOccluded;
-  for (size_t i = 0; i < s.back.size(); ++i)
-    if (s.hitBack[i]) c.set.flags[s.backEntry[i]] |= kOccluded;
+  return count;
 }
 
 void validateSet(const CandidateSet& set, size_t index, int numFaces) {
@@ -442,23 +472,34 @@ bool markSet(SetContext& c) {
   for (uint8_t& flag : c.set.flags) flag &= static_cast<uint8_t>(~kOccluded);
   const int n = static_cast<int>(c.set.faces.size());
   if (n == 0) return true;
+  auto T = [](int k) { return std::make_unique<PhaseTimer>(k); };
+  auto t = T(0);
   for (int i = 0; i < n; ++i) c.s.entryOf[c.set.faces[i]] = i + 1;
   collectBoundary(c);
+  t = T(1);
   c.projectAllIfLarge();
   const bool properEdges = projectBoundary(c);
   bool decided = false;
   if (!c.options.markBoth || !c.options.shortcut) {
     markFull(c);
   } else {
+    t = T(2);
     decided = properEdges && boundaryAllowsShortcut(c);
+    t = T(3);
     c.s.isAgainst.assign(n, 0);
-    (decided ? dbg.simpleEntries : dbg.otherEntries) += n;
-    dbg.segs += c.s.segments.size();
-    dbg.projectedAll += c.allProjected;
-    if (!decided) markByWinding(c);
-    markAgainstBackAndDirty(c);
+    const int back = flagBackFaces(c);
+    if (!decided || back > 0) {
+      t = T(4);
+      indexFaces(c);
+      t = T(5);
+      if (!decided) markByWinding(c);
+      t = T(7);
+      markAgainstPairs(c);
+    }
   }
+  t = T(9);
   clearSetMarks(c);
+  t.reset();
   return decided;
 }
 
@@ -482,9 +523,9 @@ void markOccludedFaces(const TriMesh& mesh, const MeshTopology& topo, std::vecto
     for (size_t i = r.begin(); i < r.end(); ++i) {
       progress.checkCancel();
       SetContext c{mesh, topo, data, options, makeFrame(sets[i].direction), sets[i], s};
-      const int64_t testsBefore = s.overlap.exactTests;
+      const int64_t testsBefore = s.overlap.exactTests + s.faceQuery.exactTests();
       if (markSet(c)) shortcut.fetch_add(1, std::memory_order_relaxed);
-      tests.fetch_add(s.overlap.exactTests - testsBefore, std::memory_order_relaxed);
+      tests.fetch_add(s.overlap.exactTests + s.faceQuery.exactTests() - testsBefore, std::memory_order_relaxed);
       occluded.fetch_add(std::count_if(c.set.flags.begin(), c.set.flags.end(),
                                        [](uint8_t flag) { return (flag & kOccluded) != 0; }),
                          std::memory_order_relaxed);
@@ -493,10 +534,7 @@ void markOccludedFaces(const TriMesh& mesh, const MeshTopology& topo, std::vecto
     }
   });
   if (std::getenv("OCC_DEBUG"))
-    std::fprintf(stderr, "simple %lld other %lld back %lld dirty %lld query %lld projAll %lld segs %lld\n",
-                 (long long)dbg.simpleEntries.load(), (long long)dbg.otherEntries.load(), (long long)dbg.back.load(),
-                 (long long)dbg.dirty.load(), (long long)dbg.query.load(), (long long)dbg.projectedAll.load(),
-                 (long long)dbg.segs.load());
+    for (int i = 0; i < 10; ++i) std::fprintf(stderr, "phase %d: %.2f s\n", i, phaseNs[i].load() * 1e-9);
   if (stats) {
     stats->setsScanned = static_cast<int64_t>(sets.size());
     stats->setsShortcut = shortcut.load();

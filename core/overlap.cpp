@@ -569,32 +569,32 @@ void TriangleQuery::build(const std::vector<Vec2>& points, const std::vector<Fac
   s.grid.build(s.list.boxes, s.list.ids);
 }
 
-void TriangleQuery::overlapping(const Face& t, std::vector<int>& out, const std::vector<char>* skip) const {
+int TriangleQuery::sign(int i) const { return impl_->list.sign[i]; }
+
+void TriangleQuery::candidates(const Vec2& lo, const Vec2& hi, std::vector<int>& out) const {
   const Impl& s = *impl_;
   if (s.list.ids.empty()) return;
-  const std::vector<Vec2>& P = *s.points;
-  const Box tb = triangleBox(P[t[0]], P[t[1]], P[t[2]]);
-  if (!boxesOverlapOpen(tb, s.grid.domain())) return;
-  const int sign = orient(P[t[0]], P[t[1]], P[t[2]]);
-  if (sign == 0) return;
-  const CellRange tr = s.grid.rangeOf(tb);
-  for (int y = tr.y0; y <= tr.y1; ++y)
-    for (int x = tr.x0; x <= tr.x1; ++x) {
+  const Box q{lo.x(), lo.y(), hi.x(), hi.y()};
+  if (!boxesOverlapClosed(q, s.grid.domain())) return;
+  const CellRange qr = s.grid.rangeOf(q);
+  for (int y = qr.y0; y <= qr.y1; ++y)
+    for (int x = qr.x0; x <= qr.x1; ++x) {
       const int c = s.grid.cell(x, y);
-      for (const int* it = s.grid.begin(c); it != s.grid.end(c); ++it) {
-        const int j = *it;
-        if ((skip && (*skip)[j]) || !boxesOverlapOpen(tb, s.list.boxes[j])) continue;
-        if (s.grid.firstCommonCell(tr, s.grid.range(j)) != c) continue;
-        ++s.tests;
-        if (indexedOverlap(P, t, sign, (*s.tris)[j], s.list.sign[j])) out.push_back(j);
-      }
+      for (const int* it = s.grid.begin(c); it != s.grid.end(c); ++it)
+        if (boxesOverlapClosed(q, s.list.boxes[*it]) && s.grid.firstCommonCell(qr, s.grid.range(*it)) == c)
+          out.push_back(*it);
     }
+}
+
+bool TriangleQuery::overlaps(const Face& t, int tSign, int j) const {
+  const Impl& s = *impl_;
+  ++s.tests;
+  return indexedOverlap(*s.points, t, tSign, (*s.tris)[j], s.list.sign[j]);
 }
 
 void TriangleQuery::pairsWithin(std::vector<std::pair<int, int>>& pairs) const {
   const Impl& s = *impl_;
   pairs.clear();
-  if (s.list.ids.empty()) return;
   forEachGridPair(s.grid, s.list.boxes, 0, s.grid.numCells(), boxesOverlapOpen, [&](int i, int j) {
     ++s.tests;
     if (listOverlap(*s.points, *s.tris, s.list, i, *s.tris, s.list, j)) pairs.emplace_back(i, j);
@@ -603,5 +603,11 @@ void TriangleQuery::pairsWithin(std::vector<std::pair<int, int>>& pairs) const {
 }
 
 int64_t TriangleQuery::exactTests() const { return impl_->tests; }
+
+bool segmentMeetsTriangleInterior(const Vec2& s0, const Vec2& s1, const Vec2& a, const Vec2& b, const Vec2& c) {
+  const int sign = orient(a, b, c);
+  const Vec2 t[3] = {a, b, c};
+  return sign != 0 && segmentMeetsOpenTriangle(s0, s1, t, sign);
+}
 
 }  // namespace parting

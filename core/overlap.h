@@ -113,9 +113,9 @@ class SegmentQuery {
   std::unique_ptr<Impl> impl_;
 };
 
-/// Triangles prepared for repeated exact overlap queries (grid broad phase):
-/// in core/occlusion.h, the few faces of a set that need exact tests. Uses the
-/// index-sharing shortcuts (shared edge or vertex) of the other functions.
+/// Triangles prepared for many box queries and exact overlap tests: in
+/// core/occlusion.h, all faces of a candidate set, probed by the few faces
+/// and boundary segments that need exact tests (uniform grid, flat CSR).
 /// Reusable: build() replaces the contents and keeps the buffers.
 class TriangleQuery {
  public:
@@ -126,9 +126,13 @@ class TriangleQuery {
 
   /// Indexes `tris` (into `points`; both used by reference until the next build).
   void build(const std::vector<Vec2>& points, const std::vector<Face>& tris);
-  /// Appends to `out` every indexed triangle j that overlaps t with positive
-  /// area, skipping those with skip[j] != 0 when `skip` is given.
-  void overlapping(const Face& t, std::vector<int>& out, const std::vector<char>* skip = nullptr) const;
+  /// Exact orientation of indexed triangle i (0: zero area, never a candidate).
+  int sign(int i) const;
+  /// Appends the indexed non-degenerate triangles whose closed boxes meet the closed box [lo, hi].
+  void candidates(const Vec2& lo, const Vec2& hi, std::vector<int>& out) const;
+  /// Exact positive-area overlap of triangle t (orientation tSign != 0) and
+  /// indexed triangle j, with the index-sharing shortcuts (shared edge or vertex).
+  bool overlaps(const Face& t, int tSign, int j) const;
   /// All overlapping pairs (i, j), i < j, among the indexed triangles, into `pairs` (cleared, sorted).
   void pairsWithin(std::vector<std::pair<int, int>>& pairs) const;
   /// Statistics: exact pair tests run since construction.
@@ -138,5 +142,9 @@ class TriangleQuery {
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };
+
+/// Exact: the closed segment (s0, s1) meets the open interior of triangle (a, b, c).
+/// Never for a zero-area triangle.
+bool segmentMeetsTriangleInterior(const Vec2& s0, const Vec2& s1, const Vec2& a, const Vec2& b, const Vec2& c);
 
 }  // namespace parting

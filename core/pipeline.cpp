@@ -38,6 +38,24 @@ std::string describeFaces(const PreparedMesh& mesh, const std::vector<int>& face
   return out.str();
 }
 
+// Faces whose vertices the deformation must not move: the user's
+// no-deformation faces, and with the shell constraint every face on a seam.
+// Eq. 4 was decided on the seam faces' tangents (Eq. 2); fixing only the seam
+// vertices (Sec 6) would still let the third vertex turn the tangent. Seam
+// faces are never flipped (Eq. 7 forbids seams on them), so freezing them
+// costs the deformation nothing it needed.
+std::vector<uint8_t> frozenFaces(const MeshTopology& topo, const std::vector<int>& facePart,
+                                 const UserConstraints& constraints, bool shell) {
+  std::vector<uint8_t> frozen(facePart.size(), 0);
+  for (size_t f = 0; f < facePart.size(); ++f) frozen[f] = f < constraints.noDeform.size() && constraints.noDeform[f];
+  if (!shell) return frozen;
+  for (int e = 0; e < topo.numEdges(); ++e) {
+    const auto& ef = topo.edgeFaces[e];
+    if (ef[1] >= 0 && facePart[ef[0]] != facePart[ef[1]]) frozen[ef[0]] = frozen[ef[1]] = 1;
+  }
+  return frozen;
+}
+
 }  // namespace
 
 PreparedMesh prepareMesh(LoadedMesh loaded) {
@@ -95,13 +113,17 @@ std::vector<int> inputTriangleParts(const PreparedMesh& mesh, const std::vector<
 std::vector<Vec3> computeDirections(const PreparedMesh& mesh, const PipelineOptions& options,
                                     const Progress& progress) {
   progress.report("directions", 0.0);
-  std::vector<Vec3> dirs = sampleDirections(options.directions);
+  std::vector<Vec3> dirs = sampleSymmetricDirections(options.directions);
   if (options.refineDirections) {
     const std::vector<double> score = largestFrontComponentArea(mesh.unit, mesh.topology, mesh.areas, mesh.normals, dirs);
     progress.checkCancel();
     DirectionOptions dopt;
     dopt.count = options.directions;
+    const size_t sampled = dirs.size();
     dirs = refineDirections(dirs, score, dopt);
+    // Keep the sampling antipodally symmetric (see sampleSymmetricDirections).
+    const size_t refined = dirs.size();
+    for (size_t i = sampled; i < refined; ++i) dirs.push_back(-dirs[i]);
   }
   progress.report("directions", 1.0);
   return dirs;
@@ -159,7 +181,8 @@ DeformedResult deformAndRemesh(const PreparedMesh& mesh, const std::vector<Candi
     if (options.deform && options.arapIterations > 0) {
       ArapOptions aopt;
       aopt.iterations = options.arapIterations;
-      ArapResult arap = deformParts(mesh.unit, mesh.topology, out.facePart, directions, constraints.noDeform, aopt, progress);
+      const std::vector<uint8_t> frozen = frozenFaces(mesh.topology, out.facePart, constraints, options.shell);
+      ArapResult arap = deformParts(mesh.unit, mesh.topology, out.facePart, directions, frozen, aopt, progress);
       out.arapResidual = arap.residual;
       out.violatingBefore = arap.violatingBefore;
       out.violatingAfterArap = arap.violatingAfter;
@@ -210,8 +233,17 @@ PipelineResult runPipeline(const PreparedMesh& mesh, const UserConstraints& cons
     AlphaExpansionSolver probe(makeProblem(mesh, r.sets, constraints, options));
     probe.setLabeling(r.segmentation.labels, options.seed);
     const std::vector<int> faces = probe.violatingFaces();
-    throw InfeasibleError("the constraints cannot all be met: " + std::to_string(r.segmentation.energy.hard) +
-                              " hard terms remain (" + describeFaces(mesh, faces) +
+    SegmentationProblem withoutShell = makeProblem(mesh, r.sets, constraints, options);
+    withoutShell.shell = false;
+    const bool onlyShell = options.shell && evaluateEnergy(withoutShell, r.segmentation.labels).hard == 0;
+    const std::string count = std::to_string(r.segmentation.energy.hard);
+    if (onlyShell)
+      throw InfeasibleError("the shell constraint (C3) cannot be met: the best labeling found still has " + count +
+                                " interlocking seam edges (" + describeFaces(mesh, faces) +
+                                "); run without --shell, or with more --directions",
+                            faces);
+    throw InfeasibleError("the constraints cannot all be met: " + count + " hard terms remain (" +
+                              describeFaces(mesh, faces) +
                               "); relax the no-seam / no-deformation regions or the build volume",
                           faces);
   }

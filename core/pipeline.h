@@ -30,7 +30,9 @@ struct PipelineOptions {
   int restarts = 20;            ///< Sec 5.2: runs with random label orders; the lowest energy wins
   uint64_t seed = 1;            ///< seeds the label orders; same seed and input give the same labels
   int threads = 0;              ///< worker threads; 0 = all cores
-  bool shell = true;            ///< enforce the shell constraint (C3, Eq. 4)
+  bool shell = false;           ///< enforce the shell constraint (C3, Eq. 4) for multi-piece molds. Off by
+                                ///< default: on meshes with jagged silhouettes the candidate sets often admit
+                                ///< no interlock-free labeling, and parting then refuses (see README)
   std::optional<Vec3> buildVolume;  ///< (C4) cuboid X, Y, Z in input units; none = unlimited
   int arapIterations = 10;      ///< Sec 6/7: ARAP iterations
   bool deform = true;           ///< run ARAP before remeshing; false = remesh only (Fig. 8's artifacts)

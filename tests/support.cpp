@@ -1,5 +1,7 @@
 #include "tests/support.h"
 
+#include "core/default_model.h"
+
 #include <Eigen/Geometry>
 
 #include <cmath>
@@ -144,6 +146,13 @@ TriMesh makeBox(double sx, double sy, double sz, int s) {
         m.F.push_back({v00, v11, v01});
       }
   return m;
+}
+
+TriMesh makeDefaultModelForTests() {
+  DefaultModelOptions o;
+  o.segmentsAround = 96;
+  o.segmentsTube = 40;
+  return makeDefaultModel(o);
 }
 
 void writeMeshFile(const std::string& path, const TriMesh& mesh) {

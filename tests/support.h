@@ -30,6 +30,8 @@ TriMesh makeHemisphere(int rings = 8, int segments = 32, double r = 1.0);
 TriMesh makeSpiralRamp(double turns = 1.5, int steps = 96, int across = 4);
 /// Axis-aligned box [0,sx]x[0,sy]x[0,sz], two triangles per side (closed).
 TriMesh makeBox(double sx, double sy, double sz, int subdivisions = 1);
+/// The built-in default model (core/default_model.h), coarser for fast tests.
+TriMesh makeDefaultModelForTests();
 /// Writes `mesh` as OBJ to `path` (test fixtures).
 void writeMeshFile(const std::string& path, const TriMesh& mesh);
 

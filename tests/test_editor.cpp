@@ -189,18 +189,29 @@ TEST(Worker, StrokeAcrossASeamIsHonouredIncrementally) {
   ASSERT_TRUE(snap);
   EXPECT_EQ(snap->energy.hard, 0);
   EXPECT_TRUE(noSeamThrough(mesh->topology, snap->labels, c.noSeam));
+  // Export writes the CLI's output directory for the current labeling.
+  const std::string out = test::scratchDir("worker_export") + "/out";
+  worker.exportTo(out);
+  const auto exportStart = Clock::now();
+  while (!worker.idle() && std::chrono::duration<double>(Clock::now() - exportStart).count() < 120)
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  EXPECT_TRUE(std::ifstream(out + "/result.json").good()) << worker.latest()->stage;
+  EXPECT_TRUE(std::ifstream(out + "/labels.txt").good());
+  ASSERT_TRUE(worker.latest()->deformed) << "export deforms first";
   // Stop is honoured quickly even while the worker is busy recomputing sets.
   PipelineOptions o = fastOptions();
   o.gamma = 0.02;
+  o.directions = 2000;  // long enough to be interrupted
   worker.setOptions(o);
   worker.run();
-  std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  ASSERT_FALSE(worker.idle()) << "the worker should still be recomputing the sets";
   const auto t0 = Clock::now();
   worker.stop();
   while (!worker.idle()) std::this_thread::sleep_for(std::chrono::milliseconds(1));
   const double stopSeconds = std::chrono::duration<double>(Clock::now() - t0).count();
   std::printf("worker stopped in %.1f ms\n", stopSeconds * 1e3);
-  EXPECT_LT(stopSeconds, 0.5);
+  EXPECT_LT(stopSeconds, 0.1) << "the UI must be able to stop the worker within 100 ms";
 }
 
 // ---- the real editor under Xvfb --------------------------------------------

@@ -218,3 +218,154 @@ TEST(HeightFieldRemesh, RejectsInconsistentInput) {
   EXPECT_THROW(remeshHeightField(m, topo, std::vector<int>(5, 0), {Vec3::UnitZ()}), InputError);
   EXPECT_THROW(remeshHeightField(m, topo, std::vector<int>(m.numFaces(), 2), {Vec3::UnitZ()}), InputError);
 }
+
+namespace {
+
+// Compact patches: farthest-point seeds on face centroids, grown by BFS over
+// the face graph; each patch's direction is its mean normal. Small patches of
+// a smooth scan are height fields up to local bumps, and their boundaries
+// mostly project simply.
+std::vector<int> patchLabeling(const TriMesh& m, const MeshTopology& topo, int count, std::vector<Vec3>* dirs) {
+  const int nf = m.numFaces();
+  std::vector<Vec3> c(nf);
+  for (int f = 0; f < nf; ++f) c[f] = (m.V[m.F[f][0]] + m.V[m.F[f][1]] + m.V[m.F[f][2]]) / 3.0;
+  std::vector<int> seeds{0};
+  std::vector<double> dist(nf, 1e300);
+  while (static_cast<int>(seeds.size()) < count) {
+    int best = 0;
+    for (int f = 0; f < nf; ++f) {
+      dist[f] = std::min(dist[f], (c[f] - c[seeds.back()]).squaredNorm());
+      if (dist[f] > dist[best]) best = f;
+    }
+    seeds.push_back(best);
+  }
+  std::vector<int> part(nf, -1);
+  std::vector<int> queue;
+  for (int k = 0; k < count; ++k) part[seeds[k]] = k, queue.push_back(seeds[k]);
+  for (size_t i = 0; i < queue.size(); ++i)
+    for (const int g : topo.faceNeighbors[queue[i]])
+      if (g >= 0 && part[g] < 0) part[g] = part[queue[i]], queue.push_back(g);
+  dirs->assign(count, Vec3::Zero());
+  for (int f = 0; f < nf; ++f) (*dirs)[part[f]] += faceAreaVector(m, f);
+  for (Vec3& d : *dirs) d.normalize();
+  return part;
+}
+
+// The crude split: +z where n.z >= 0, else -z, smoothed by three majority
+// rounds (which leaves violating faces along the seams), one part per
+// connected component.
+std::vector<int> signSplitLabeling(const TriMesh& m, const MeshTopology& topo, std::vector<Vec3>* dirs) {
+  const int nf = m.numFaces();
+  std::vector<int> label(nf);
+  for (int f = 0; f < nf; ++f) label[f] = faceAreaVector(m, f).z() >= 0 ? 0 : 1;
+  for (int round = 0; round < 3; ++round) {
+    std::vector<int> next = label;
+    for (int f = 0; f < nf; ++f) {
+      int other = 0;
+      for (const int g : topo.faceNeighbors[f]) other += g >= 0 && label[g] != label[f];
+      if (other >= 2) next[f] = 1 - label[f];
+    }
+    label = next;
+  }
+  std::vector<int> part(nf, -1);
+  dirs->clear();
+  for (int l = 0; l < 2; ++l) {
+    std::vector<char> in(nf);
+    for (int f = 0; f < nf; ++f) in[f] = label[f] == l;
+    int count = 0;
+    const std::vector<int> comp = faceComponents(topo, in, &count);
+    const int base = static_cast<int>(dirs->size());
+    dirs->resize(base + count, Vec3(0, 0, l == 0 ? 1.0 : -1.0));
+    for (int f = 0; f < nf; ++f)
+      if (comp[f] >= 0) part[f] = base + comp[f];
+  }
+  return part;
+}
+
+bool boundaryProjectsSimply(const TriMesh& m, const MeshTopology& topo, const std::vector<int>& facePart,
+                            const Vec3& d, int part) {
+  const ProjectionFrame frame = makeFrame(d);
+  std::vector<Vec2> pts(m.V.size());
+  for (size_t v = 0; v < m.V.size(); ++v) pts[v] = frame.project(m.V[v]);
+  std::vector<std::array<int, 2>> segments;
+  for (int e = 0; e < topo.numEdges(); ++e) {
+    const auto [f0, f1] = topo.edgeFaces[e];
+    if ((facePart[f0] == part) != (f1 >= 0 && facePart[f1] == part)) segments.push_back(topo.edgeVertices[e]);
+  }
+  return findIntersectingSegments(pts, segments).empty();
+}
+
+struct RealCase {
+  std::string mesh;
+  int patches;  // 0 = the crude sign split
+};
+
+}  // namespace
+
+// Deformation then remeshing on real scans. Every part the remesher reports no
+// failure for is a height field: all faces pass (C1) as the checker tests it,
+// and, if its boundary projects simply, no two of its faces overlap (C2) —
+// Lipman's condition (Sec 3). The result stays a closed manifold with the same
+// seams.
+class RemeshRealMesh : public ::testing::TestWithParam<RealCase> {};
+
+TEST_P(RemeshRealMesh, PartsWithoutFailuresAreHeightFields) {
+  const auto path = test::sharedMesh(GetParam().mesh);
+  if (!path) GTEST_SKIP() << GetParam().mesh << " not found";
+  const LoadedMesh loaded = loadMesh(*path);
+  const TriMesh m = transformed(loaded.mesh, unitCubeTransform(loaded.mesh));
+  const MeshTopology topo = buildTopology(m);
+  std::vector<Vec3> dirs;
+  const std::vector<int> facePart =
+      GetParam().patches > 0 ? patchLabeling(m, topo, GetParam().patches, &dirs) : signSplitLabeling(m, topo, &dirs);
+  const int parts = static_cast<int>(dirs.size());
+
+  const ArapResult arap = deformParts(m, topo, facePart, dirs, {});
+  TriMesh deformed = m;
+  deformed.V = arap.V;
+  const auto t0 = std::chrono::steady_clock::now();
+  const RemeshResult r = remeshHeightField(deformed, topo, facePart, dirs);
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+
+  std::vector<char> failed(parts, 0), simple(parts, 0);
+  for (const std::string& line : r.failures) {
+    ASSERT_EQ(line.rfind("part ", 0), 0u) << line;
+    EXPECT_NE(line.find(" could not be remeshed: "), std::string::npos) << line;
+    failed[std::stoi(line.substr(5))] = 1;
+  }
+  int simpleParts = 0;
+  for (int p = 0; p < parts; ++p) {
+    simple[p] = boundaryProjectsSimply(m, topo, facePart, dirs[p], p);
+    simpleParts += simple[p];
+    if (failed[p]) continue;
+    if (simple[p]) EXPECT_EQ(overlappingPairs(r.mesh, r.facePart, dirs, p), 0u) << "part " << p;
+  }
+  for (int f = 0; f < r.mesh.numFaces(); ++f) {
+    const Vec3 a = faceAreaVector(r.mesh, f);
+    if (!failed[r.facePart[f]]) EXPECT_GE(dirs[r.facePart[f]].dot(a), -1e-9 * a.norm()) << "face " << f;
+  }
+  const MeshTopology after = buildTopology(r.mesh);
+  for (int e = 0; e < after.numEdges(); ++e) ASSERT_FALSE(after.isBoundaryEdge(e));
+  EXPECT_EQ(seamEdges(r.mesh, r.facePart, r.sourceVertex), seamEdges(m, facePart, identity(m.numVertices())));
+  EXPECT_GT(arap.violatingBefore, 0);
+  EXPECT_LT(arap.violatingAfter, arap.violatingBefore);
+  EXPECT_GT(r.remeshedRegions, 0);
+  if (GetParam().patches > 0) {
+    // Patches with a simple boundary are always fixed on these meshes.
+    for (int p = 0; p < parts; ++p) EXPECT_FALSE(simple[p] && failed[p]) << "part " << p << " failed";
+  }
+  std::printf("%s, %d parts (%d with simple boundary): ARAP %d -> %d violating (%.3f s); remesh %d regions, "
+              "-%d +%d faces, %d violating left in %zu failed regions (%.3f s)\n",
+              GetParam().mesh.c_str(), parts, simpleParts, arap.violatingBefore, arap.violatingAfter, arap.seconds,
+              r.remeshedRegions, r.removedFaces, r.addedFaces, r.violatingFaces, r.failures.size(), seconds);
+}
+
+INSTANTIATE_TEST_SUITE_P(Scans, RemeshRealMesh,
+                         ::testing::Values(RealCase{"bimba.ply", 10}, RealCase{"bimba.ply", 30},
+                                           RealCase{"spot.ply", 10}, RealCase{"bimba.ply", 0},
+                                           RealCase{"spot.ply", 0}),
+                         [](const auto& info) {
+                           std::string name = info.param.mesh.substr(0, info.param.mesh.find('.'));
+                           return name + (info.param.patches > 0 ? "_patches" + std::to_string(info.param.patches)
+                                                                 : "_signSplit");
+                         });

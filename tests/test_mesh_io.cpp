@@ -366,6 +366,10 @@ TEST_F(MeshIo, GltfWithoutSceneReadsAllMeshes) {
   g.json["accessors"][0]["count"] = 20;
   writeBytes(file("range.glb"), glbBytes(g));
   expectInputError([&] { loadMesh(file("range.glb")); }, {"range.glb", "index 20 out of range"});
+  g = gltfOf(box, 5123, nlohmann::json::object());
+  g.json["meshes"][0]["primitives"][0]["indices"] = 7;
+  writeBytes(file("accessor.glb"), glbBytes(g));
+  expectInputError([&] { loadMesh(file("accessor.glb")); }, {"accessor.glb"});
 }
 
 TEST_F(MeshIo, PolygonsAreFanTriangulatedInInputOrder) {

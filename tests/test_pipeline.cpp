@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <set>
 
 using namespace parting;
@@ -81,15 +82,21 @@ PipelineResult run(const TriMesh& mesh, const PipelineOptions& o) {
 }  // namespace
 
 TEST(Pipeline, HemisphereIsOnePart) {
-  const PipelineResult r = run(test::makeHemisphere(6, 32), fastOptions());
+  PipelineOptions o = fastOptions();
+  o.shell = true;
+  const PipelineResult r = run(test::makeHemisphere(6, 32), o);
   EXPECT_EQ(r.deformed.parts.size(), 1u);
-  expectHeightFields(r, true);
+  expectHeightFields(r, o.shell);
 }
 
 TEST(Pipeline, ClosedSphereNeedsTwoParts) {
-  const PipelineResult r = run(test::makeSphere(16, 32), fastOptions());
+  // The axis directions are sampled exactly, and a UV sphere with an even ring
+  // count has its equator on a vertex ring: the classic two-piece mold.
+  PipelineOptions o = fastOptions();
+  o.shell = true;
+  const PipelineResult r = run(test::makeSphere(16, 32), o);
   EXPECT_EQ(r.deformed.parts.size(), 2u);
-  expectHeightFields(r, true);
+  expectHeightFields(r, o.shell);
 }
 
 TEST(Pipeline, OverlappingRampIsSplit) {
@@ -98,7 +105,7 @@ TEST(Pipeline, OverlappingRampIsSplit) {
   o.gamma = 0.0;
   const PipelineResult r = run(test::makeSpiralRamp(1.5, 96, 4), o);
   EXPECT_GE(r.deformed.parts.size(), 2u);
-  expectHeightFields(r, true);
+  expectHeightFields(r, o.shell);
 }
 
 TEST(Pipeline, GammaZeroGivesZeroArapResidual) {
@@ -106,8 +113,9 @@ TEST(Pipeline, GammaZeroGivesZeroArapResidual) {
   o.gamma = 0.0;
   const PipelineResult r = run(test::makeSphere(12, 24), o);
   EXPECT_EQ(r.deformed.violatingBefore, 0);
+  EXPECT_EQ(r.deformed.remeshedFaces, 0);
   EXPECT_DOUBLE_EQ(r.deformed.arapResidual, 0.0);
-  expectHeightFields(r, true);
+  expectHeightFields(r, o.shell);
 }
 
 TEST(Pipeline, SmallBuildVolumeForcesMoreParts) {
@@ -120,7 +128,7 @@ TEST(Pipeline, SmallBuildVolumeForcesMoreParts) {
   const PartMeshes parts = partMeshes(r);
   for (size_t p = 0; p < parts.meshes.size(); ++p)
     EXPECT_TRUE(checkC4(parts.meshes[p], parts.directions[p], *o.buildVolume).ok) << "part " << p;
-  expectHeightFields(r, true);
+  expectHeightFields(r, o.shell);
 }
 
 TEST(Pipeline, SameSeedSameLabelsAcrossThreadCounts) {
@@ -131,4 +139,48 @@ TEST(Pipeline, SameSeedSameLabelsAcrossThreadCounts) {
   o.threads = 2;
   const PipelineResult b = run(mesh, o);
   EXPECT_EQ(a.segmentation.labels, b.segmentation.labels);
+}
+
+TEST(Pipeline, ShellNeverEmitsInterlockingSeams) {
+  // Without the shell constraint the default model's parts interlock somewhere
+  // (C3 fails on the result); with it, parting either meets C3 or refuses.
+  const TriMesh model = test::makeDefaultModelForTests();
+  PipelineOptions o = fastOptions();
+  o.directions = 100;
+  const PipelineResult free = run(model, o);
+  const PartMeshes parts = partMeshes(free);
+  bool interlocks = false;
+  for (const CheckItem& item : checkC3(parts.meshes, parts.directions)) interlocks |= !item.ok;
+  EXPECT_TRUE(interlocks) << "expected the unconstrained segmentation to interlock somewhere";
+  o.shell = true;
+  try {
+    const PipelineResult shell = run(model, o);
+    const PartMeshes sp = partMeshes(shell);
+    for (const CheckItem& item : checkC3(sp.meshes, sp.directions)) EXPECT_TRUE(item.ok) << item.detail;
+  } catch (const InfeasibleError& e) {
+    EXPECT_NE(std::string(e.what()).find("shell constraint (C3)"), std::string::npos) << e.what();
+    EXPECT_FALSE(e.faces().empty());
+  }
+}
+
+TEST(Pipeline, GammaSweepTradesPartsForDeformation) {
+  // Table 1: as gamma grows the number of parts does not rise and the ARAP
+  // residual does not fall.
+  const auto path = test::sharedMesh("spot.ply");
+  if (!path) GTEST_SKIP() << "../shared/meshes/spot.ply not present";
+  const PreparedMesh prepared = prepareMesh(loadMesh(*path));
+  PipelineOptions o = fastOptions();
+  o.restarts = 4;
+  size_t lastParts = SIZE_MAX;
+  double lastResidual = -1.0;
+  for (double gamma : {0.0, 0.005, 0.05, 0.2}) {
+    o.gamma = gamma;
+    const PipelineResult r = runPipeline(prepared, {}, o);
+    EXPECT_LE(r.deformed.parts.size(), lastParts) << "gamma " << gamma;
+    EXPECT_GE(r.deformed.arapResidual, lastResidual) << "gamma " << gamma;
+    expectHeightFields(r, false);
+    lastParts = r.deformed.parts.size();
+    lastResidual = r.deformed.arapResidual;
+    std::printf("gamma %.3f: %zu parts, ARAP residual %.4g\n", gamma, lastParts, lastResidual);
+  }
 }

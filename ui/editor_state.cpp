@@ -161,12 +161,10 @@ void SceneSync::update(const EditorState& state, Scene& scene) {
       for (const Vec3& d : deformed->vertexDisplacement) scene.original.vertexScalar.push_back(float(d.norm()));
       scene.deformed.mesh = &deformed->deformed;
       scene.deformed.geometryVersion = newVersion();
-      std::vector<Vec3> directions;
-      for (const Part& p : deformed->parts) directions.push_back(p.direction);
-      scene.deformedParts = makeSceneParts(deformed->deformed, deformed->deformedFacePart, directions);
-      const MeshTopology topo = buildTopology(deformed->deformed);
-      scene.deformed.faceData = packFaceData(topo, deformed->deformedFacePart, scene.deformedParts,
-                                             faceNormals(deformed->deformed), {}, {});
+      // The worker prepares the drawable form; computing it here is the fallback.
+      const DeformedDisplay display = snap->deformedDisplay ? *snap->deformedDisplay : makeDeformedDisplay(*deformed);
+      scene.deformedParts = display.parts;
+      scene.deformed.faceData = display.faceData;
       scene.deformed.faceDataVersion = newVersion();
     }
     scene.original.scalarVersion = newVersion();

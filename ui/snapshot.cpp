@@ -5,6 +5,16 @@
 
 namespace parting {
 
+DeformedDisplay makeDeformedDisplay(const DeformedResult& deformed) {
+  DeformedDisplay display;
+  std::vector<Vec3> directions;
+  for (const Part& p : deformed.parts) directions.push_back(p.direction);
+  display.parts = makeSceneParts(deformed.deformed, deformed.deformedFacePart, directions);
+  const MeshTopology topo = buildTopology(deformed.deformed);
+  display.faceData = packFaceData(topo, deformed.deformedFacePart, display.parts, faceNormals(deformed.deformed), {}, {});
+  return display;
+}
+
 DisplayParts computeDisplayParts(const TriMesh& mesh, const MeshTopology& topology, const std::vector<Vec3>& normals,
                                  const std::vector<int>& labels, const std::vector<Vec3>& labelDirections) {
   const int n = mesh.numFaces();

@@ -5,6 +5,7 @@
 
 #include "core/alpha_expansion.h"
 #include "core/pipeline.h"
+#include "render/scene.h"
 
 #include <memory>
 #include <string>
@@ -21,6 +22,15 @@ struct DisplayParts {
   std::vector<double> areas;          ///< per part: surface area, input units
   std::vector<int> violating;         ///< per part: faces violating (C1) for its direction
 };
+
+/// What the viewer needs to draw a deformed result: computed by the worker
+/// (building the remeshed mesh's topology is O(F log F), too slow for a frame).
+struct DeformedDisplay {
+  std::vector<ScenePart> parts;       ///< per part of DeformedResult::parts
+  std::vector<uint32_t> faceData;     ///< packed FaceBits per face of the deformed mesh
+};
+
+DeformedDisplay makeDeformedDisplay(const DeformedResult& deformed);
 
 /// Parts = edge-connected components of equal labels (core/parts.h's rule),
 /// ordered by decreasing face count. `labelDirections[l]` is label l's direction.
@@ -50,6 +60,7 @@ struct Snapshot {
   int64_t expansions = 0;             ///< expansion steps since the last (re)start
   std::vector<int> hardViolations;    ///< faces touching an infinite term (infeasible constraints)
   std::shared_ptr<const DeformedResult> deformed;  ///< latest deformation of `labels`, may be null
+  std::shared_ptr<const DeformedDisplay> deformedDisplay;  ///< its drawable form (set with `deformed`)
   uint64_t constraintsVersion = 0;    ///< version of the constraints `labels` was optimized for
   std::vector<LogEntry> messages;     ///< the worker's recent messages, newest last (bounded)
   double stageSeconds = 0.0;          ///< wall time of the last finished stage

@@ -30,11 +30,15 @@ TEST(EditorSlow, RealMeshScriptedSession) {
   if (!std::getenv("PARTING_UNDER_XVFB")) {
     char self[4096] = {};
     ASSERT_GT(readlink("/proc/self/exe", self, sizeof self - 1), 0);
-    std::string output;
-    const int code = test::runCommand("PARTING_UNDER_XVFB=1 xvfb-run -a -s '-screen 0 1280x1024x24' '" +
-                                          std::string(self) + "' --gtest_filter=EditorSlow.* 2>&1",
-                                      &output);
-    std::printf("%s\n", output.c_str());
+    int code = -1;
+    for (int attempt = 0; attempt < 3; ++attempt) {  // xvfb-run -a races with other servers starting
+      std::string output;
+      code = test::runCommand("PARTING_UNDER_XVFB=1 xvfb-run -a -s '-screen 0 1280x1024x24' '" + std::string(self) +
+                                  "' --gtest_filter=EditorSlow.* 2>&1",
+                              &output);
+      std::printf("%s\n", output.c_str());
+      if (output.find("no display available") == std::string::npos) break;
+    }
     EXPECT_EQ(code, 0);
     return;
   }
