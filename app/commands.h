@@ -56,10 +56,6 @@ int runDefaultJob(const std::string& outDir, bool quiet);
 /// Writes the built-in default model as OBJ (so it can be checked or edited elsewhere).
 int runWriteDefaultModel(const std::string& path);
 
-/// Opens the editor on the built-in model (app/editor.cpp); without the editor
-/// build it runs the headless job.
-int runEditorOnDefaultModel();
-
 /// Rejects absurd parameter values with a one-line message (InputError).
 void validateOptions(const PipelineOptions& options);
 

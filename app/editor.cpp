@@ -20,6 +20,7 @@
 #include <cstdlib>
 #include <cstdio>
 #include <fstream>
+#include <optional>
 #include <thread>
 
 namespace parting {
@@ -32,6 +33,12 @@ double threadCpuMilliseconds() {
   timespec t{};
   clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
   return t.tv_sec * 1e3 + t.tv_nsec * 1e-6;
+}
+
+std::string jsonArray(const std::vector<float>& values) {
+  std::string out = "[";
+  for (size_t i = 0; i < values.size(); ++i) out += (i ? ", " : "") + std::to_string(values[i]);
+  return out + "]";
 }
 
 /// Everything one editor window owns; the GLFW callbacks reach it through the window's user pointer.
@@ -84,6 +91,18 @@ class EditorApp : public ScriptHost {
   void handleRequests();
   void handleMouse();
   void drawFrame();
+  void trackEditLatency(const Snapshot& snap);
+
+  /// Response to one constraint edit (stroke, undo, redo), for the frame
+  /// log: time until the shown labeling first changes and until the worker
+  /// has converged for the edited problem (the deliverable "stroke ->
+  /// updated labeling latency").
+  struct PendingEdit {
+    Clock::time_point start;
+    uint64_t constraintsVersion = 0;
+    std::shared_ptr<const Snapshot> before;  ///< labeling shown when the edit was made
+    bool changed = false;
+  };
 
   EditorState state_;
   GlfwWindowContext window_;
@@ -98,6 +117,8 @@ class EditorApp : public ScriptHost {
   float glMilliseconds_ = 0.0f;  ///< GL submission + present of the last frame (llvmpipe rasterizes here)
   double lastX_ = 0, lastY_ = 0;
   bool dragging_ = false;
+  std::optional<PendingEdit> pendingEdit_;
+  std::vector<float> firstChangeMs_, convergedMs_;
 };
 
 void EditorApp::open(const std::string& path) {
@@ -173,6 +194,7 @@ void EditorApp::pullSnapshot() {
   // Keep a restored session's labeling on screen until the worker has its own.
   const bool keepRestored = state_.snapshot && !state_.snapshot->labels.empty() && snap->labels.empty();
   if (!keepRestored) state_.snapshot = snap;
+  trackEditLatency(*snap);
   for (const LogEntry& e : snap->messages) {
     if (e.sequence <= state_.lastWorkerMessage) continue;
     state_.log.push_back(e);
@@ -180,8 +202,27 @@ void EditorApp::pullSnapshot() {
   }
 }
 
+void EditorApp::trackEditLatency(const Snapshot& snap) {
+  if (!pendingEdit_ || snap.constraintsVersion != pendingEdit_->constraintsVersion) return;
+  const float ms = std::chrono::duration<float, std::milli>(Clock::now() - pendingEdit_->start).count();
+  const Snapshot* before = pendingEdit_->before.get();
+  if (!pendingEdit_->changed && before && snap.labels != before->labels) {
+    pendingEdit_->changed = true;
+    firstChangeMs_.push_back(ms);
+  }
+  if (snap.converged) {
+    convergedMs_.push_back(ms);
+    pendingEdit_.reset();
+  }
+}
+
 void EditorApp::handleRequests() {
   EditorRequests& r = state_.requests;
+  // Constraint edits only: a parameter edit keeps the constraints' version, so
+  // a stale "converged" snapshot could not be told from the new one.
+  if (r.constraintsChanged) {
+    pendingEdit_ = PendingEdit{Clock::now(), state_.constraintsVersion, state_.snapshot, false};
+  }
   auto guarded = [&](const char* what, const std::function<void()>& f) {
     try {
       f();
@@ -329,7 +370,9 @@ int EditorApp::run(const std::string& frameLog) {
     out << "{\"warmup_frames\": " << kWarmupFrames << ", \"frames\": " << sorted.size() << ", \"p50_ms\": " << at(0.5) << ", \"p99_ms\": " << at(0.99)
         << ", \"max_ms\": " << (sorted.empty() ? 0.0f : sorted.back()) << ", \"ui_p50_ms\": " << uiAt(0.5)
         << ", \"ui_p99_ms\": " << uiAt(0.99) << ", \"ui_max_ms\": " << (ui.empty() ? 0.0f : ui.back())
-        << ", \"cpu_p99_ms\": " << (cpu.empty() ? 0.0f : cpu[size_t(0.99 * (cpu.size() - 1))]) << "}\n";
+        << ", \"cpu_p99_ms\": " << (cpu.empty() ? 0.0f : cpu[size_t(0.99 * (cpu.size() - 1))])
+        << ", \"edit_first_change_ms\": " << jsonArray(firstChangeMs_)
+        << ", \"edit_converged_ms\": " << jsonArray(convergedMs_) << "}\n";
   }
   if (script_ && script_->failed()) {
     std::fprintf(stderr, "parting: %s\n", script_->error().c_str());

@@ -5,6 +5,10 @@
 //   parting bench ...            per-stage benchmark against reference implementations
 //   parting edit / screenshot    the editor and its headless renderer
 #include "app/commands.h"
+#ifdef PARTING_WITH_EDITOR
+#include "app/editor.h"
+#include "app/screenshot.h"
+#endif
 
 #include <CLI/CLI.hpp>
 
@@ -65,6 +69,21 @@ bool hasDisplay() {
   return (x && *x) || (w && *w);
 }
 
+#ifdef PARTING_WITH_EDITOR
+// "WxH" -> (W, H); false if the text is not two positive integers.
+bool parseSize(const std::string& text, int& width, int& height) {
+  std::stringstream ss(text);
+  char x = 0;
+  int w = 0, h = 0;
+  if (!(ss >> w >> x >> h) || (x != 'x' && x != 'X') || w <= 0 || h <= 0) return false;
+  std::string rest;
+  if (ss >> rest) return false;
+  width = w;
+  height = h;
+  return true;
+}
+#endif
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -112,6 +131,24 @@ int main(int argc, char** argv) {
   CLI::App* model = app.add_subcommand("default-model", "write the built-in default model to a file");
   model->add_option("output", modelOut, "OBJ file to write")->required();
 
+#ifdef PARTING_WITH_EDITOR
+  EditorArgs editArgs;
+  CLI::App* edit = app.add_subcommand("edit", "open the editor on a mesh or a saved session (needs a display)");
+  edit->add_option("input", editArgs.input, "mesh or session (.json); omit for the built-in model");
+  edit->add_option("--script", editArgs.script, "run scripted UI actions (see README \"Editor\")");
+  edit->add_option("--frame-log", editArgs.frameLog, "write frame-time statistics (JSON) at exit");
+
+  ScreenshotArgs shotArgs;
+  std::string shotSize;
+  CLI::App* shot = app.add_subcommand("screenshot", "render the editor's view of a mesh or session to PNG, headless");
+  shot->add_option("input", shotArgs.input, "mesh or session (.json); omit for the built-in model");
+  shot->add_option("-o,--output", shotArgs.output, "PNG file to write")->capture_default_str();
+  shot->add_option("--size", shotSize, "image size WxH in pixels (default 1280x800)");
+  shot->add_option("--view", shotArgs.view, "+x -x +y -y +z -z iso part (default: the session's view, else iso)");
+  shot->add_option("--exploded", shotArgs.exploded, "exploded-view amount 0..1 (default: the session's)");
+  shot->add_flag("--panel", shotArgs.panel, "draw the editor's panel too");
+#endif
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -141,10 +178,26 @@ int main(int argc, char** argv) {
   if (*demo) return runDefaultJob(defaultOut, defaultQuiet);
   if (*model) return runWriteDefaultModel(modelOut);
 
-  // No subcommand: the editor where there is a display, the headless job elsewhere.
+#ifdef PARTING_WITH_EDITOR
+  if (*edit) return runEditor(editArgs);
+  if (*shot) {
+    if (!shotSize.empty() && !parseSize(shotSize, shotArgs.width, shotArgs.height)) {
+      std::fprintf(stderr, "parting: --size expects WxH (two positive integers), got '%s'\n", shotSize.c_str());
+      return kExitBadInput;
+    }
+    return runScreenshot(shotArgs);
+  }
+  // No subcommand: the editor where there is a display, the headless job elsewhere
+  // (also when DISPLAY is set but no window opens: runEditor calls the fallback).
   if (!hasDisplay()) {
     std::fprintf(stderr, "parting: no display found; running the headless job on the built-in model instead\n");
     return runDefaultJob(defaultOut, false);
   }
-  return runEditorOnDefaultModel();
+  EditorArgs defaultEditor;
+  defaultEditor.noDisplayFallback = [&] { return runDefaultJob(defaultOut, false); };
+  return runEditor(defaultEditor);
+#else
+  std::fprintf(stderr, "parting: this build has no editor; running the headless job on the built-in model\n");
+  return runDefaultJob(defaultOut, false);
+#endif
 }

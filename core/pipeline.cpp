@@ -233,15 +233,19 @@ PipelineResult runPipeline(const PreparedMesh& mesh, const UserConstraints& cons
     AlphaExpansionSolver probe(makeProblem(mesh, r.sets, constraints, options));
     probe.setLabeling(r.segmentation.labels, options.seed);
     const std::vector<int> faces = probe.violatingFaces();
-    SegmentationProblem withoutShell = makeProblem(mesh, r.sets, constraints, options);
-    withoutShell.shell = false;
-    const bool onlyShell = options.shell && evaluateEnergy(withoutShell, r.segmentation.labels).hard == 0;
     const std::string count = std::to_string(r.segmentation.energy.hard);
-    if (onlyShell)
+    if (options.shell) {
+      // With C3 the pairwise term has infinite entries that block expansion
+      // moves, so the search can also get stuck on seams through flipped or
+      // occluded faces; say how many terms are interlocking seams proper.
+      SegmentationProblem withoutShell = makeProblem(mesh, r.sets, constraints, options);
+      withoutShell.shell = false;
+      const int64_t interlocking = r.segmentation.energy.hard - evaluateEnergy(withoutShell, r.segmentation.labels).hard;
       throw InfeasibleError("the shell constraint (C3) cannot be met: the best labeling found still has " + count +
-                                " interlocking seam edges (" + describeFaces(mesh, faces) +
-                                "); run without --shell, or with more --directions",
+                                " hard terms, " + std::to_string(interlocking) + " of them interlocking seam edges (" +
+                                describeFaces(mesh, faces) + "); run without --shell, or with more --directions",
                             faces);
+    }
     throw InfeasibleError("the constraints cannot all be met: " + count + " hard terms remain (" +
                               describeFaces(mesh, faces) +
                               "); relax the no-seam / no-deformation regions or the build volume",
