@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <set>
 
 namespace parting::app {
 
@@ -28,11 +29,15 @@ LoadedMesh defaultModel() {
   return loaded;
 }
 
-void printSummary(const PipelineResult& result, const std::string& outDir) {
+void printSummary(const PipelineResult& result, const CheckReport& report, const std::string& outDir) {
   const DeformedResult& d = result.deformed;
-  std::fprintf(stderr, "parting: %zu parts (%lld labels' worth of energy %.6g), deformation residual %.4g -> %s\n",
-               d.parts.size(), static_cast<long long>(result.segmentation.energy.labelCost / std::max(1e-12, result.options.lambda) + 0.5),
-               result.segmentation.energy.finite(), d.arapResidual, outDir.c_str());
+  const Energy& e = result.segmentation.energy;
+  const std::set<int> labels(result.segmentation.labels.begin(), result.segmentation.labels.end());
+  std::fprintf(stderr, "parting: %zu parts along %zu directions; seam length %.4g, energy %.6g (unit cube)\n",
+               d.parts.size(), labels.size(), e.seam, e.finite());
+  std::fprintf(stderr, "parting: C1 violations %d before ARAP, %d after; %d faces remeshed; Hausdorff %.3g%% of the diagonal\n",
+               d.violatingBefore, d.violatingAfterArap, d.remeshedFaces, 100.0 * report.hausdorff);
+  std::fprintf(stderr, "parting: check %s -> %s\n", report.ok ? "passed" : "FAILED", outDir.c_str());
 }
 
 }  // namespace
@@ -72,8 +77,8 @@ int runSegment(const SegmentArgs& args) {
     // The built-in model has no file: its copy in the output is what gets checked.
     writeOutputDirectory(args.outDir, mesh, result, /*writeInputCopy=*/args.input.empty());
     const std::string checkedInput = args.input.empty() ? args.outDir + "/input.obj" : args.input;
-    const CheckReport report = checkOutputDirectory(checkedInput, args.outDir);
-    if (!args.quiet) printSummary(result, args.outDir);
+    const CheckReport report = checkOutputDirectory(checkedInput, args.outDir, CheckOptions{}, cli.progress());
+    if (!args.quiet) printSummary(result, report, args.outDir);
     for (const std::string& f : result.deformed.failures) std::fprintf(stderr, "parting: constraint not met: %s\n", f.c_str());
     if (!report.ok) {
       std::fprintf(stderr, "%s", report.toTable().c_str());

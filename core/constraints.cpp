@@ -103,7 +103,8 @@ UserConstraints loadConstraints(const std::string& path, int faces) {
   try {
     j = nlohmann::json::parse(text.str());
   } catch (const nlohmann::json::parse_error& e) {
-    throw InputError(path, std::string("malformed JSON: ") + e.what());  // names line and column
+    // e.what() quotes the offending bytes, which may be binary garbage: name the position only.
+    throw InputError(path, "malformed JSON (syntax error at byte " + std::to_string(e.byte) + ")");
   }
   return constraintsFromJson(j, faces, path);
 }

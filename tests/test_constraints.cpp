@@ -124,7 +124,7 @@ TEST(Constraints, BadFilesNameTheFile) {
   const std::string dir = test::scratchDir("ConstraintsBadFiles");
   expectInputError([&] { loadConstraints(dir + "/none.json", 10); }, {"none.json", "not found"});
   writeText(dir + "/broken.json", "{\"format\": \"parting-constraints\", \"faces\": 10, \"no_seam\": [1, 2");
-  expectInputError([&] { loadConstraints(dir + "/broken.json", 10); }, {"broken.json", "malformed JSON", "line 1"});
+  expectInputError([&] { loadConstraints(dir + "/broken.json", 10); }, {"broken.json", "malformed JSON", "byte "});
   writeText(dir + "/empty.json", "");
   expectInputError([&] { loadConstraints(dir + "/empty.json", 10); }, {"empty.json", "malformed JSON"});
   writeText(dir + "/count.json", validJson().dump());
