@@ -132,6 +132,7 @@ int runBench(const BenchArgs& args) {
     CliProgress cli(true);
     const PipelineOptions& o = args.options;
     std::vector<Row> rows;
+    std::vector<std::string> disagreements;  ///< failed agreement checks; any makes the exit code non-zero
 
     if (!args.mrfPath.empty()) return runBenchMrf(args);
 
@@ -207,39 +208,51 @@ int runBench(const BenchArgs& args) {
           mismatches += ((oursSample[s].flags[i] & kOccluded) != 0) != (ref[s][i] != 0);
       row.work = std::to_string(pairs) + " reference pairs";
       row.agreement = mismatches == 0 ? "same occluded faces" : "MISMATCH: " + std::to_string(mismatches) + " entries";
+      if (mismatches != 0) disagreements.push_back("occlusion differs from the reference");
       rows.push_back(row);
     }
 
     const UserConstraints constraints = constraintsForPreparedMesh(mesh, {});
     const SegmentationProblem problem = makeProblem(mesh, sets, constraints, o);
-    SegmentResult seg;
+    // One run as segment() does it (model preparation included), through the
+    // solver so that the reference can start from its exact initial state.
+    std::vector<int> seedOrder;
+    std::vector<int> oursLabels;
+    Energy oursEnergy;
+    ExpansionStats oursStats;
     rows.push_back(measure("alpha-expansion (1 run)", args.repeats, [&] {
-      SegmentOptions sopt;
-      sopt.restarts = 1;
-      sopt.seed = o.seed;
-      sopt.threads = o.threads;
-      seg = segment(problem, sopt);
+      AlphaExpansionSolver solver(problem);
+      solver.initializeRandom(o.seed);
+      seedOrder = solver.labelOrder();
+      solver.run();
+      oursLabels = solver.labels();
+      oursEnergy = solver.energy();
+      oursStats = solver.stats();
     }));
     {
       Row& row = rows.back();
-      row.work = std::to_string(seg.stats.expansionsRun) + " expansions run, " +
-                 std::to_string(seg.stats.expansionsSkipped) + " skipped, " + std::to_string(seg.stats.cycles) +
-                 " cycles, E = " + std::to_string(seg.energy.finite()) + " (hard " + std::to_string(seg.energy.hard) + ")";
+      row.work = std::to_string(oursStats.expansionsRun) + " expansions run, " +
+                 std::to_string(oursStats.expansionsSkipped) + " skipped, " + std::to_string(oursStats.cycles) +
+                 " cycles, E = " + std::to_string(oursEnergy.finite()) + " (hard " + std::to_string(oursEnergy.hard) + ")";
+      if (oursEnergy.hard != 0) disagreements.push_back("alpha-expansion left hard terms");
       if (args.referenceAlpha) {
+        // Plain full cycles from the same initial labeling and label order:
+        // skipping is exact, so the energies agree unless ties between equally
+        // good cuts led the two runs apart.
         std::vector<int> refLabels;
         Energy refEnergy;
-        row.reference = timeOnce([&] { refEnergy = bench::referenceAlphaExpansion(problem, o.seed, &refLabels); });
-        const double rel = (seg.energy.finite() - refEnergy.finite()) / std::max(1e-12, refEnergy.finite());
+        row.reference = timeOnce([&] { refEnergy = bench::referenceAlphaExpansion(problem, seedOrder, &refLabels); });
+        const double rel = (oursEnergy.finite() - refEnergy.finite()) / std::max(1e-12, refEnergy.finite());
+        const bool ok = oursEnergy.hard <= refEnergy.hard && rel <= 0.005;
         char buf[160];
-        std::snprintf(buf, sizeof buf, "reference E = %.6g (hard %lld); ours %+.3f%% %s", refEnergy.finite(),
-                      static_cast<long long>(refEnergy.hard), 100.0 * rel,
-                      (seg.energy.hard <= refEnergy.hard && rel <= 0.005) ? "(ok: within 0.5% or better)" : "(WORSE)");
+        std::snprintf(buf, sizeof buf, "reference E = %.6g (hard %lld), same start; ours %+.3f%% %s", refEnergy.finite(),
+                      static_cast<long long>(refEnergy.hard), 100.0 * rel, ok ? "(ok: within 0.5% or better)" : "(WORSE)");
         row.agreement = buf;
+        if (!ok) disagreements.push_back("alpha-expansion energy worse than the reference");
       }
     }
-
     std::vector<int> facePart;
-    const std::vector<Part> parts = extractParts(mesh.topology, seg.labels, sets, &facePart);
+    const std::vector<Part> parts = extractParts(mesh.topology, oursLabels, sets, &facePart);
     std::vector<Vec3> partDirs;
     for (const Part& p : parts) partDirs.push_back(p.direction);
     ArapOptions aopt;
@@ -259,6 +272,7 @@ int runBench(const BenchArgs& args) {
       char buf[96];
       std::snprintf(buf, sizeof buf, "max |V_ours - V_ref| = %.2e %s", maxDiff, maxDiff <= 1e-6 ? "(ok <= 1e-6)" : "(DIFFERS)");
       row.agreement = buf;
+      if (!(maxDiff <= 1e-6)) disagreements.push_back("ARAP differs from the reference");
     }
 
     // The whole command as a user runs it: one restart, output and check included.
@@ -273,9 +287,12 @@ int runBench(const BenchArgs& args) {
       checkOk = checkOutputDirectory(outDir + "/input.obj", outDir).ok;
     }));
     rows.back().work = std::string("output + check ") + (checkOk ? "passed" : "FAILED");
+    if (!checkOk) disagreements.push_back("the whole run's output failed parting check");
 
     printTable(rows);
-    return checkOk ? kExitOk : kExitFailure;
+    // CI runs the bench as a smoke test: any disagreement with a reference fails it.
+    for (const std::string& d : disagreements) std::fprintf(stderr, "parting: bench: %s\n", d.c_str());
+    return disagreements.empty() ? kExitOk : kExitFailure;
   } catch (const InputError& e) {
     std::fprintf(stderr, "parting: %s\n", e.what());
     return kExitBadInput;

@@ -59,6 +59,7 @@ int runSegment(const SegmentArgs& args) {
   CliProgress cli(args.quiet);
   try {
     validateOptions(args.options);
+    checkOutputDirectoryReplaceable(args.outDir);
     LoadedMesh loaded = args.input.empty() ? defaultModel() : loadMesh(args.input);
     for (const std::string& w : loaded.warnings) cli.message("warning: " + w);
     const PreparedMesh mesh = prepareMesh(std::move(loaded));

@@ -53,7 +53,4 @@ class GlfwWindowContext : public GlContext {
   GlApi gl_;
 };
 
-/// True when a window can be opened (GLFW initialises: an X11/Wayland display exists).
-bool displayAvailable();
-
 }  // namespace parting

@@ -166,12 +166,22 @@ std::vector<int> initialLabels(const RefProblem& rp, const std::vector<int>& ord
 }  // namespace
 
 Energy referenceAlphaExpansion(const SegmentationProblem& problem, uint64_t seed, std::vector<int>* labelsOut) {
-  const RefProblem rp(problem);
   const int nl = static_cast<int>(problem.sets->size());
   std::vector<int> order(nl);
   for (int l = 0; l < nl; ++l) order[l] = l;
   std::mt19937_64 rng(seed);
   std::shuffle(order.begin(), order.end(), rng);
+  return referenceAlphaExpansion(problem, order, labelsOut);
+}
+
+Energy referenceAlphaExpansion(const SegmentationProblem& problem, const std::vector<int>& order,
+                               std::vector<int>* labelsOut) {
+  const RefProblem rp(problem);
+  const int nl = static_cast<int>(problem.sets->size());
+  std::vector<char> seen(nl, 0);
+  for (int l : order)
+    if (l < 0 || l >= nl || seen[l]++) throw InputError("reference alpha-expansion: label order is not a permutation");
+  if (static_cast<int>(order.size()) != nl) throw InputError("reference alpha-expansion: label order is not a permutation");
   std::vector<int> labels = initialLabels(rp, order);
   Energy energy = rp.energy(labels);
   for (int cycle = 0; cycle < 50; ++cycle) {

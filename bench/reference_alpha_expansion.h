@@ -21,4 +21,12 @@ namespace parting::bench {
 /// if a face has no allowed label.
 Energy referenceAlphaExpansion(const SegmentationProblem& problem, uint64_t seed, std::vector<int>* labels);
 
+/// The same from the initial labeling of a given label order (a permutation of
+/// the sets), cycling in that order: with AlphaExpansionSolver::labelOrder()
+/// after initializeRandom(), both solvers start from the same state and, as
+/// every skipped expansion would have failed, should reach the same energy
+/// (up to ties between equally good cuts). Throws InputError for a bad order.
+Energy referenceAlphaExpansion(const SegmentationProblem& problem, const std::vector<int>& order,
+                               std::vector<int>* labels);
+
 }  // namespace parting::bench

@@ -37,7 +37,6 @@
 #include <mutex>
 #include <string>
 #include <thread>
-#include <cstdio>
 
 namespace parting {
 
@@ -635,25 +634,15 @@ struct AlphaExpansionSolver::Impl {
     int changed = 0;
     bool fixable = false;
     double gain = n > 0 ? fineGain(alpha, n, &fixable) : 0.0;
-    if (n > 0 && (!fixable || getenv("PINALL")) && options.reduceGraph) {
+    if (n > 0 && !fixable && options.reduceGraph) {
       n = pinKeepers(alpha, n);
       gain = n > 0 ? fineGain(alpha, n, &fixable) : 0.0;
-    }
-    static long cnt[8];
-    if (getenv("TRACE")) {
-      int nrem = 0, nremF = 0; for (int b : touched) { nrem += varCount[b] == count[b] && varCount[b] > 0; }
-      (void)nremF;
-      cnt[0]++; if (n == 0) cnt[1]++; else if (gain <= eps) { cnt[2]++; if (nrem) cnt[3]++; }
-      if (cnt[0] % 1000 == 0) fprintf(stderr, "collected %ld n0 %ld gainfail %ld (with removable %ld)\n", cnt[0], cnt[1], cnt[2], cnt[3]);
     }
     if (n == 0 || (gain <= eps && options.skipHopeless)) {
       *skipped = true;
     } else {
-      const bool wasUsed = count[alpha] > 0;
-      int nrem = 0; for (int b : touched) nrem += varCount[b] == count[b] && varCount[b] > 0;
       cut(alpha, n);
       changed = acceptMove(alpha, n);
-      if (getenv("TRACE")) fprintf(stderr, "run %d used %d n %d removable %d gain %g changed %d K %g\n", alpha, wasUsed, n, nrem, gain, changed, K);
     }
     releaseVariables(n);
     return changed;
@@ -783,6 +772,7 @@ void AlphaExpansionSolver::setLambda(double lambda) {
 }
 
 const std::vector<int>& AlphaExpansionSolver::labels() const { return impl_->labels; }
+const std::vector<int>& AlphaExpansionSolver::labelOrder() const { return impl_->order; }
 Energy AlphaExpansionSolver::energy() const { return impl_->energy; }
 const ExpansionStats& AlphaExpansionSolver::stats() const { return impl_->stats; }
 const SegmentationProblem& AlphaExpansionSolver::problem() const { return impl_->problem; }

@@ -133,6 +133,9 @@ class AlphaExpansionSolver {
   void setLambda(double lambda);
 
   const std::vector<int>& labels() const;
+  /// The label order the expansions cycle through (set by initializeRandom / setLabeling),
+  /// so that a reference solver can start from exactly the same state.
+  const std::vector<int>& labelOrder() const;
   Energy energy() const;
   const ExpansionStats& stats() const;
   const SegmentationProblem& problem() const;

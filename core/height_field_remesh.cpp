@@ -12,6 +12,7 @@
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <memory>
 #include <tuple>
@@ -98,6 +99,7 @@ class PartRemesher {
   bool inRegion(int g) const { return g >= 0 && facePart_[g] == part_ && deleted_[g]; }
   std::vector<Region> findRegions();
   void triangulate(Region& r) const;
+  std::vector<int> keptInteriorVertices(const Region& r, const std::vector<int>& boundaryVerts) const;
   std::pair<int, int> nextBoundaryEdge(int f, int k) const;
   bool edgeIsKept(const Region& r, int a, int b) const;
   bool flipDiagonal(Region& r, int a, int b) const;
@@ -274,12 +276,15 @@ bool PartRemesher::polygonsAreUsable(const std::vector<std::vector<int>>& cycles
 }
 
 // Constrained Delaunay triangulation of the projected boundary cycles with
-// their own vertices (no Steiner points). Faces at odd nesting depth, counted
-// in constraint crossings from the infinite face, are inside: an outer cycle
-// with the holes it contains.
+// their own vertices plus the kept interior vertices (points strictly inside,
+// distinct from each other and from the cycles' vertices; see
+// keptInteriorVertices). Faces at odd nesting depth, counted in constraint
+// crossings from the infinite face, are inside: an outer cycle with the holes
+// it contains.
 std::vector<Face> triangulateCycles(const std::vector<std::vector<int>>& cycles, const std::vector<Vec2>& points,
-                                    size_t distinctVertices) {
+                                    size_t distinctVertices, const std::vector<int>& interior = {}) {
   Cdt cdt;
+  for (const int v : interior) cdt.insert(Kernel::Point_2(points[v].x(), points[v].y()))->info() = v;
   for (const auto& c : cycles) {
     std::vector<Cdt::Vertex_handle> handles;
     for (const int v : c) {
@@ -288,7 +293,7 @@ std::vector<Face> triangulateCycles(const std::vector<std::vector<int>>& cycles,
     }
     for (size_t i = 0; i < c.size(); ++i) cdt.insert_constraint(handles[i], handles[(i + 1) % c.size()]);
   }
-  if (cdt.number_of_vertices() != distinctVertices) return {};
+  if (cdt.number_of_vertices() != distinctVertices + interior.size()) return {};
   for (auto f = cdt.all_faces_begin(); f != cdt.all_faces_end(); ++f) f->info() = -1;
   std::vector<Cdt::Face_handle> next{cdt.infinite_face()}, stack;
   for (int level = 0; !next.empty(); ++level) {
@@ -354,6 +359,90 @@ bool patchMatchesCycles(const std::vector<Face>& tris, const std::vector<std::ve
   return true;
 }
 
+// The interior vertices of a region (on none of its boundary cycles, so all
+// their faces are in the region) that the new surface keeps at their own
+// position: their star is counter-clockwise in projection (it is a piece of
+// height field already, typically a ring the region grew by), and no other
+// face of the region covers their projection at or above their height (the
+// upper sheet of a fold survives, the sheets under it go). The triangulation
+// then interpolates the heights of these vertices (Sec 6.4) instead of
+// spanning the hole with a flat lid; any heights are valid, since every new
+// face is counter-clockwise in the plane. Expected linear in the region: the
+// cover test uses a uniform grid over the region's projected faces.
+std::vector<int> PartRemesher::keptInteriorVertices(const Region& r, const std::vector<int>& boundaryVerts) const {
+  std::vector<int> interior;
+  for (const int f : r.faces)
+    for (const int v : mesh_.F[f])
+      if (!std::binary_search(boundaryVerts.begin(), boundaryVerts.end(), v)) interior.push_back(v);
+  std::sort(interior.begin(), interior.end());
+  interior.erase(std::unique(interior.begin(), interior.end()), interior.end());
+  const auto starIsHeightField = [&](int v) {
+    for (int j = adj_.faceStart[v]; j < adj_.faceStart[v + 1]; ++j) {
+      const Face& t = mesh_.F[adj_.faces[j]];
+      if (orientation2D(points_[t[0]], points_[t[1]], points_[t[2]]) <= 0) return false;
+    }
+    return true;
+  };
+  interior.erase(std::remove_if(interior.begin(), interior.end(), [&](int v) { return !starIsHeightField(v); }),
+                 interior.end());
+  if (interior.empty()) return interior;
+
+  // Uniform grid of about one region face per cell.
+  Vec2 lo = points_[mesh_.F[r.faces[0]][0]], hi = lo;
+  for (const int f : r.faces)
+    for (const int v : mesh_.F[f]) lo = lo.cwiseMin(points_[v]), hi = hi.cwiseMax(points_[v]);
+  const int n = std::max(1, static_cast<int>(std::sqrt(static_cast<double>(r.faces.size()))));
+  const Vec2 size = (hi - lo).cwiseMax(Vec2::Constant(1e-300));
+  const auto cell = [&](double x, double l, double s) { return std::clamp(static_cast<int>((x - l) / s * n), 0, n - 1); };
+  std::vector<std::vector<int>> grid(static_cast<size_t>(n) * n);
+  for (const int f : r.faces) {
+    const Face& t = mesh_.F[f];
+    Vec2 a = points_[t[0]].cwiseMin(points_[t[1]]).cwiseMin(points_[t[2]]);
+    Vec2 b = points_[t[0]].cwiseMax(points_[t[1]]).cwiseMax(points_[t[2]]);
+    for (int y = cell(a.y(), lo.y(), size.y()); y <= cell(b.y(), lo.y(), size.y()); ++y)
+      for (int x = cell(a.x(), lo.x(), size.x()); x <= cell(b.x(), lo.x(), size.x()); ++x) grid[y * n + x].push_back(f);
+  }
+  const auto covered = [&](int v) {
+    const Vec2& p = points_[v];
+    const double h = frame_.height(mesh_.V[v]);
+    for (const int f : grid[cell(p.y(), lo.y(), size.y()) * n + cell(p.x(), lo.x(), size.x())]) {
+      const Face& t = mesh_.F[f];
+      if (t[0] == v || t[1] == v || t[2] == v) continue;
+      const Vec2 &a = points_[t[0]], &b = points_[t[1]], &c = points_[t[2]];
+      const int o = orientation2D(a, b, c);
+      if (o == 0) continue;  // vertical: covers no area
+      const int s0 = orientation2D(a, b, p), s1 = orientation2D(b, c, p), s2 = orientation2D(c, a, p);
+      if (s0 * o < 0 || s1 * o < 0 || s2 * o < 0) continue;  // p outside (closed test: on an edge counts)
+      // Height of the face above p (barycentric in the plane).
+      const double area = (b - a).x() * (c - a).y() - (b - a).y() * (c - a).x();
+      const double wb = ((p - a).x() * (c - a).y() - (p - a).y() * (c - a).x()) / area;
+      const double wc = ((b - a).x() * (p - a).y() - (b - a).y() * (p - a).x()) / area;
+      const double ht = (1 - wb - wc) * frame_.height(mesh_.V[t[0]]) + wb * frame_.height(mesh_.V[t[1]]) +
+                        wc * frame_.height(mesh_.V[t[2]]);
+      if (!(ht < h)) return true;
+    }
+    return false;
+  };
+  interior.erase(std::remove_if(interior.begin(), interior.end(), covered), interior.end());
+  // Points must be distinct from each other and from the boundary vertices
+  // (the triangulation would merge them).
+  std::vector<std::pair<Vec2, int>> pts;
+  for (const int v : boundaryVerts) pts.emplace_back(points_[v], -1);
+  for (const int v : interior) pts.emplace_back(points_[v], v);
+  std::sort(pts.begin(), pts.end(), [](const auto& p, const auto& q) {
+    return std::tie(p.first.x(), p.first.y(), p.second) < std::tie(q.first.x(), q.first.y(), q.second);
+  });
+  std::vector<int> kept;
+  for (size_t i = 0; i < pts.size(); ++i) {
+    if (pts[i].second < 0) continue;
+    const bool dupPrev = i > 0 && pts[i - 1].first == pts[i].first;
+    const bool dupNext = i + 1 < pts.size() && pts[i + 1].first == pts[i].first;
+    if (!dupPrev && !dupNext) kept.push_back(pts[i].second);
+  }
+  std::sort(kept.begin(), kept.end());
+  return kept;
+}
+
 void PartRemesher::triangulate(Region& r) const {
   r.ok = false;
   r.newFaces.clear();
@@ -368,12 +457,21 @@ void PartRemesher::triangulate(Region& r) const {
   for (const auto& c : cycles) verts.insert(verts.end(), c.begin(), c.end());
   std::sort(verts.begin(), verts.end());
   const size_t distinct = std::unique(verts.begin(), verts.end()) - verts.begin();
-  try {
-    r.newFaces = triangulateCycles(cycles, points_, distinct);
-  } catch (const std::exception&) {
-    r.newFaces.clear();
+  verts.resize(distinct);
+  // Sec 6.4: the new surface interpolates the heights of the region's interior
+  // vertices that already lie on a height field (keptInteriorVertices); only
+  // where that triangulation does not close the hole exactly (a kept point on
+  // a boundary segment) does the region fall back to its boundary vertices.
+  const std::vector<int> interior = keptInteriorVertices(r, verts);
+  for (int attempt = interior.empty() ? 1 : 0; attempt < 2 && r.newFaces.empty(); ++attempt) {
+    try {
+      r.newFaces = triangulateCycles(cycles, points_, distinct, attempt == 0 ? interior : std::vector<int>{});
+    } catch (const std::exception&) {
+      r.newFaces.clear();
+    }
+    if (!r.newFaces.empty() && !patchMatchesCycles(r.newFaces, cycles, r.diagonals)) r.newFaces.clear();
   }
-  if (r.newFaces.empty() || !patchMatchesCycles(r.newFaces, cycles, r.diagonals)) {
+  if (r.newFaces.empty()) {
     r.newFaces.clear();
     r.reason = "its boundary does not bound a region in projection (clockwise or nested wrongly)";
     return;

@@ -11,13 +11,15 @@
 //      of faces around an island, e.g. along a seam) and touching itself at
 //      vertices, so that the new faces meet the surviving ones consistently.
 // The region is then triangulated in the projection plane (constrained
-// Delaunay, CGAL, Epick) with the cycles' vertices only: no new vertices, the
-// boundary keeps its heights, every new face has d.n > 0. A new edge that
-// already exists outside the region (a one-face notch of the neighbouring
-// part) is flipped away or the region grows. Part boundary edges are never
-// removed (regions do not cross them), so neighbouring parts stay watertight.
-// The paper lifts new vertices by interpolation; without Steiner points there
-// are none to lift.
+// Delaunay, CGAL, Epick) with the cycles' vertices and the region's interior
+// vertices that already lie on a height field (their star is counter-clockwise
+// in projection and no other region face covers them from above): no new
+// vertices, so the surface interpolates the heights it had there (Sec 6.4)
+// instead of spanning the hole with a flat lid, and every new face has d.n > 0
+// whatever the heights. A new edge that already exists outside the region (a
+// one-face notch of the neighbouring part) is flipped away or the region
+// grows. Part boundary edges are never removed (regions do not cross them), so
+// neighbouring parts stay watertight.
 #pragma once
 
 #include "core/mesh.h"

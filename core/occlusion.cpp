@@ -16,22 +16,10 @@
 #include <cmath>
 #include <limits>
 #include <string>
-#include <memory>
-#include <chrono>
-#include <cstdio>
-#include <cstdlib>
 
 namespace parting {
 
 namespace {
-struct DebugCounters { std::atomic<int64_t> simpleEntries{0}, otherEntries{0}, back{0}, dirty{0}, query{0}, projectedAll{0}, segs{0}; };
-DebugCounters dbg;
-std::atomic<int64_t> phaseNs[12];
-struct PhaseTimer {
-  int phase; std::chrono::steady_clock::time_point t0 = std::chrono::steady_clock::now();
-  explicit PhaseTimer(int p) : phase(p) {}
-  ~PhaseTimer() { phaseNs[phase] += std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now() - t0).count(); }
-};
 
 /// A face counts as "front" for the shortcut only when d.A_f exceeds this
 /// fraction of its magnitude scale; then its projected 2D triangle is surely
@@ -404,7 +392,6 @@ void markByWinding(SetContext& c) {
   Scratch& s = c.s;
   const int n = static_cast<int>(c.set.faces.size());
   findBoundaryContacts(c);
-  PhaseTimer t6(6);
   s.boundaryQuery.build(s.proj, s.segments);
   s.region.assign(n, -1);
   int regions = 0;
@@ -472,34 +459,24 @@ bool markSet(SetContext& c) {
   for (uint8_t& flag : c.set.flags) flag &= static_cast<uint8_t>(~kOccluded);
   const int n = static_cast<int>(c.set.faces.size());
   if (n == 0) return true;
-  auto T = [](int k) { return std::make_unique<PhaseTimer>(k); };
-  auto t = T(0);
   for (int i = 0; i < n; ++i) c.s.entryOf[c.set.faces[i]] = i + 1;
   collectBoundary(c);
-  t = T(1);
   c.projectAllIfLarge();
   const bool properEdges = projectBoundary(c);
   bool decided = false;
   if (!c.options.markBoth || !c.options.shortcut) {
     markFull(c);
   } else {
-    t = T(2);
     decided = properEdges && boundaryAllowsShortcut(c);
-    t = T(3);
     c.s.isAgainst.assign(n, 0);
     const int back = flagBackFaces(c);
     if (!decided || back > 0) {
-      t = T(4);
       indexFaces(c);
-      t = T(5);
       if (!decided) markByWinding(c);
-      t = T(7);
       markAgainstPairs(c);
     }
   }
-  t = T(9);
   clearSetMarks(c);
-  t.reset();
   return decided;
 }
 
@@ -533,8 +510,6 @@ void markOccludedFaces(const TriMesh& mesh, const MeshTopology& topo, std::vecto
       progress.report("occlusion", double(n) / sets.size());
     }
   });
-  if (std::getenv("OCC_DEBUG"))
-    for (int i = 0; i < 10; ++i) std::fprintf(stderr, "phase %d: %.2f s\n", i, phaseNs[i].load() * 1e-9);
   if (stats) {
     stats->setsScanned = static_cast<int64_t>(sets.size());
     stats->setsShortcut = shortcut.load();

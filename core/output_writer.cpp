@@ -9,6 +9,7 @@
 
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <set>
 #include <sstream>
 #include <unistd.h>
@@ -182,8 +183,28 @@ void writeFiles(const fs::path& dir, const PreparedMesh& mesh, const PipelineRes
 
 }  // namespace
 
+void checkOutputDirectoryReplaceable(const std::string& dirName) {
+  std::error_code ec;
+  const fs::path dir = fs::absolute(dirName, ec);
+  if (ec || dirName.empty()) throw InputError(dirName, "not a usable output path");
+  if (!fs::exists(dir, ec)) return;
+  if (!fs::is_directory(dir, ec)) throw InputError(dirName, "exists and is not a directory; refusing to replace it");
+  if (fs::is_empty(dir, ec)) return;
+  // A whole directory is replaced: only ever one that an earlier run wrote,
+  // so that `-o ~` or a typo cannot delete a user's files.
+  std::ifstream in(dir / "result.json");
+  nlohmann::json j;
+  try {
+    if (in) j = nlohmann::json::parse(in);
+  } catch (const nlohmann::json::exception&) {
+  }
+  if (!j.is_object() || j.value("format", "") != "parting-result")
+    throw InputError(dirName, "exists and is not a parting output directory (no result.json); refusing to replace it");
+}
+
 void writeOutputDirectory(const std::string& dirName, const PreparedMesh& mesh, const PipelineResult& result,
                           bool writeInputCopy) {
+  checkOutputDirectoryReplaceable(dirName);
   const fs::path dir = fs::absolute(dirName);
   const fs::path tmp = dir.string() + ".tmp-" + std::to_string(::getpid());
   std::error_code ec;

@@ -111,6 +111,11 @@ struct PipelineResult {
 PipelineResult runPipeline(const PreparedMesh& mesh, const UserConstraints& constraints,
                            const PipelineOptions& options, const Progress& progress = {});
 
+/// Throws InputError unless `dir` is absent, an empty directory, or an earlier
+/// parting output (has a parting-result result.json): the only things
+/// writeOutputDirectory will replace. Call it before long work to fail early.
+void checkOutputDirectoryReplaceable(const std::string& dir);
+
 /// Writes result.json, labels.txt, deformed.obj, part_NN.obj/.stl into `dir`,
 /// first into a sibling temporary directory that is renamed when complete.
 /// With `writeInputCopy`, also input.obj: the input as processed (for the

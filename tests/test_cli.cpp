@@ -114,3 +114,67 @@ TEST(Cli, SameSeedSameLabels) {
   EXPECT_FALSE(la.empty());
   EXPECT_EQ(la, lb);
 }
+
+TEST(Cli, CtrlCCancelsCleanlyWithoutOutput) {
+  // A user interrupting a long run gets exit 130 and neither OUT nor a
+  // half-written temporary directory.
+  const std::string dir = test::scratchDir("cli_cancel");
+  const std::string out = dir + "/out";
+  const std::string run = exe() + " segment --directions 2000 --restarts 50 -o '" + out + "'";
+  std::string output;
+  const int rc = test::runCommand("sh -c \"" + run + " & pid=\\$!; sleep 1.5; kill -INT \\$pid; wait \\$pid; exit \\$?\"",
+                                  &output);
+  EXPECT_EQ(rc, 130) << output;
+  EXPECT_NE(output.find("cancelled"), std::string::npos) << output;
+  EXPECT_FALSE(fs::exists(out));
+  for (const auto& entry : fs::directory_iterator(dir)) ADD_FAILURE() << "left behind: " << entry.path();
+}
+
+TEST(Cli, RerunReplacesTheOutputDirectoryWhole) {
+  const std::string dir = test::scratchDir("cli_replace");
+  const std::string out = dir + "/out";
+  ASSERT_EQ(test::runCommand(exe() + " segment -q --directions 60 --restarts 1 -o '" + out + "'"), 0);
+  writeText(out + "/stale.txt", "from an earlier run");
+  ASSERT_EQ(test::runCommand(exe() + " segment -q --directions 60 --restarts 1 -o '" + out + "'"), 0);
+  EXPECT_TRUE(fs::exists(out + "/result.json"));
+  EXPECT_FALSE(fs::exists(out + "/stale.txt")) << "the old directory must be replaced, not merged";
+  int entries = 0;
+  for (const auto& entry : fs::directory_iterator(dir)) {
+    ++entries;
+    EXPECT_EQ(entry.path().filename(), "out");
+  }
+  EXPECT_EQ(entries, 1);
+  // An output path that is a file is refused, and the file is left alone.
+  writeText(dir + "/file", "keep me");
+  std::string output;
+  EXPECT_NE(test::runCommand(exe() + " segment -q --directions 60 --restarts 1 -o '" + dir + "/file'", &output), 0);
+  std::ifstream kept(dir + "/file");
+  EXPECT_EQ(std::string((std::istreambuf_iterator<char>(kept)), {}), "keep me") << output;
+  EXPECT_NE(output.find("not a directory"), std::string::npos) << output;
+  // So is a directory of the user's that no earlier run wrote (think `-o ~`).
+  fs::create_directories(dir + "/mine");
+  writeText(dir + "/mine/notes.txt", "precious");
+  EXPECT_EQ(test::runCommand(exe() + " segment -q --directions 60 --restarts 1 -o '" + dir + "/mine'", &output), 2);
+  EXPECT_TRUE(fs::exists(dir + "/mine/notes.txt")) << output;
+  EXPECT_NE(output.find("not a parting output directory"), std::string::npos) << output;
+}
+
+TEST(Cli, DumpedProblemSolvesToTheSameEnergy) {
+  // --dump-mrf writes exactly the problem segment solves: bench --mrf with the
+  // same seed and one run must reach the energy result.json reports.
+  const std::string dir = test::scratchDir("cli_mrf");
+  const std::string mrf = dir + "/problem.mrf";
+  ASSERT_EQ(test::runCommand(exe() + " segment -q --directions 80 --restarts 1 --seed 3 --threads 1 --dump-mrf '" +
+                             mrf + "' -o '" + dir + "/out'"),
+            0);
+  std::ifstream in(dir + "/out/result.json");
+  const nlohmann::json result = nlohmann::json::parse(in);
+  const double energy = result["totals"]["energy"].get<double>();
+  std::string output;
+  ASSERT_EQ(test::runCommand(exe() + " bench --mrf '" + mrf + "' --seed 3 --threads 1 --repeats 1", &output), 0) << output;
+  const size_t at = output.find("E = ");
+  ASSERT_NE(at, std::string::npos) << output;
+  const double solved = std::stod(output.substr(at + 4));
+  EXPECT_NEAR(solved, energy, 1e-6 * energy) << output;
+  EXPECT_NE(output.find("(hard 0)"), std::string::npos) << output;
+}

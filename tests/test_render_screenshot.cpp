@@ -10,6 +10,7 @@
 #include <gtest/gtest.h>
 #include <stb_image.h>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <fstream>
@@ -191,6 +192,36 @@ TEST(Screenshot, BadInputsGiveExitCode2) {
   args.view = "";
   args.width = 3;
   EXPECT_EQ(runScreenshot(args), 2);
+}
+
+// The subcommands through the executable: options reach runScreenshot, and
+// bad input or a missing display give exit code 2 with one line on stderr.
+TEST(Screenshot, CommandLine) {
+  const std::string dir = test::scratchDir("screenshot_cli");
+  test::writeMeshFile(dir + "/box.obj", test::makeBox(1, 2, 3));
+  const std::string exe = std::string("'") + PARTING_EXECUTABLE + "'";
+  std::string out;
+  ASSERT_EQ(test::runCommand(exe + " screenshot '" + dir + "/box.obj' -o '" + dir +
+                                 "/box.png' --size 96x64 --view +z --exploded 0.5 2>&1",
+                             &out),
+            0)
+      << out;
+  const Png png = readPng(dir + "/box.png");
+  EXPECT_EQ(png.width, 96);
+  EXPECT_EQ(png.height, 64);
+  EXPECT_FALSE(isBackground(png.at(48, 32))) << "the box fills the middle of a +z view";
+  EXPECT_TRUE(isBackground(png.at(1, 1)));
+  auto oneLineError = [&](const std::string& args, const std::string& needle) {
+    std::string text;
+    const int code = test::runCommand("env -u DISPLAY -u WAYLAND_DISPLAY " + exe + " " + args + " 2>&1", &text);
+    EXPECT_EQ(code, 2) << args << ": " << text;
+    EXPECT_EQ(std::count(text.begin(), text.end(), '\n'), 1) << args << ": " << text;
+    EXPECT_NE(text.find(needle), std::string::npos) << args << ": " << text;
+  };
+  oneLineError("screenshot '" + dir + "/box.obj' -o '" + dir + "/x.png' --size 96", "--size");
+  oneLineError("screenshot '" + dir + "/box.obj' -o '" + dir + "/x.png' --view sideways", "sideways");
+  oneLineError("screenshot '" + dir + "/missing.obj' -o '" + dir + "/x.png'", "missing.obj");
+  oneLineError("edit '" + dir + "/box.obj'", "no display");
 }
 
 TEST(Screenshot, RealMesh) {
