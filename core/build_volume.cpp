@@ -157,7 +157,7 @@ BuildVolumePlacement placeHull(const ProjectedHull& ph, const Vec3& size, double
   const std::vector<double> breaks = caliperBreakpoints(hull);
   int sup[4] = {0, 0, 0, 0};  // contacts for X, Y, -X, -Y
   for (int c = 0; c < 4; ++c) sup[c] = argmaxSupport(hull, unitAt((breaks[0] + breaks[1]) / 2 + c * M_PI / 2));
-  std::vector<double> candidates;
+  std::vector<double> candidates, inPiece;
   for (size_t k = 0; k + 1 < breaks.size(); ++k) {
     const double t0 = breaks[k], t1 = breaks[k + 1], mid = (t0 + t1) / 2;
     for (int c = 0; c < 4; ++c) sup[c] = advanceSupport(hull, sup[c], unitAt(mid + c * M_PI / 2));
@@ -169,11 +169,20 @@ BuildVolumePlacement placeHull(const ProjectedHull& ph, const Vec3& size, double
     candidates = {t0, t1};
     crossingAngles(qx, 0.0, sx, candidates);
     crossingAngles(qy, -M_PI / 2, sy, candidates);
+    inPiece.clear();
     for (double theta : candidates) {
       while (theta < t0 - 1e-12) theta += 2 * M_PI;
       while (theta > t1 + 1e-12) theta -= 2 * M_PI;
       if (theta < t0 - 1e-12) continue;  // not in this piece
-      theta = std::clamp(theta, t0, t1);
+      inPiece.push_back(std::clamp(theta, t0, t1));
+    }
+    // A crossing angle evaluated in floating point can land a hair outside
+    // the feasible set it bounds (both ends of a narrow feasible interval are
+    // crossings), so the midpoints between consecutive candidates are tried
+    // too: every open feasible interval contains one.
+    std::sort(inPiece.begin(), inPiece.end());
+    for (size_t i = 0, n = inPiece.size(); i + 1 < n; ++i) inPiece.push_back(0.5 * (inPiece[i] + inPiece[i + 1]));
+    for (double theta : inPiece) {
       const Vec2 u = unitAt(theta), v(-u.y(), u.x());
       const double wx = qx.dot(u), wy = qy.dot(v);
       if (wx <= sx && wy <= sy) {
