@@ -16,8 +16,11 @@
 namespace parting {
 namespace {
 
+/// --view: the whole model framed, seen from `name` (a session's own camera
+/// is kept only without --view).
 void applyViewName(EditorState& state, const std::string& name) {
   if (name.empty()) return;
+  frameFaces(state, {});
   if (name == "part") {
     const Snapshot* snap = state.snapshot.get();
     const int p = state.selectedPart >= 0 ? state.selectedPart : 0;

@@ -13,7 +13,7 @@ struct ScreenshotArgs {
   std::string output = "shot.png"; ///< PNG to write
   int width = 1280;                ///< pixels
   int height = 800;                ///< pixels
-  std::string view;                ///< "+x".."-z", "iso", "part" (selected part's direction); "" = session's or iso
+  std::string view;                ///< "+x".."-z", "iso", "part" (selected part's direction), model framed; "" = session's camera (iso for a mesh)
   float exploded = -1.0f;          ///< exploded-view amount 0..1; negative = the session's value
   bool panel = false;              ///< draw the ImGui panel too
 };

@@ -26,6 +26,7 @@ LoadedMesh defaultModel() {
 std::shared_ptr<const Snapshot> restoredSnapshot(const PreparedMesh& mesh, const Session& session) {
   auto snap = std::make_shared<Snapshot>();
   snap->stage = "restored";
+  snap->progress = 1.0;  // the labeling is complete, only the sets are not computed yet
   snap->labels = session.labels;
   snap->labelDirections = std::make_shared<const std::vector<Vec3>>(session.labelDirections);
   snap->parts = std::make_shared<const DisplayParts>(computeDisplayParts(

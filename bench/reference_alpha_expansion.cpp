@@ -72,44 +72,69 @@ struct RefProblem {
   }
   bool userNoSeam(int f) const { return !p.constraints.noSeam.empty() && p.constraints.noSeam[f]; }
   bool userNoDeform(int f) const { return !p.constraints.noDeform.empty() && p.constraints.noDeform[f]; }
-  bool allowed(int f, int l) const {
-    const int fl = flags(f, l);
+  /// Eq. 6 / Sec 5.3 for face f and a label under which its set flags are fl (-1: not in the set).
+  bool allowedFlags(int f, int fl) const {
     if (fl < 0) return false;
     if ((fl & kFlipped) && userNoDeform(f)) return false;
     return !(fl != 0 && boundary[f]);
   }
-  bool noSeam(int f, int l) const { return flags(f, l) != 0 || userNoSeam(f); }
+  bool allowed(int f, int l) const { return allowedFlags(f, flags(f, l)); }
+  bool noSeamFlags(int f, int fl) const { return fl != 0 || userNoSeam(f); }
+  bool noSeam(int f, int l) const { return noSeamFlags(f, flags(f, l)); }
 
-  /// Eq. 7 with K for infinity: 0, the length, or K.
-  double pairwise(const RefEdge& e, int a, int b) const {
+  /// Eq. 7 with K for infinity: 0, the length, or K; fa, fb are the set flags of
+  /// e.f under a and of e.g under b.
+  double pairwiseFlags(const RefEdge& e, int a, int fa, int b, int fb) const {
     if (a == b) return 0.0;
-    if (noSeam(e.f, a) || noSeam(e.g, b)) return K;
+    if (noSeamFlags(e.f, fa) || noSeamFlags(e.g, fb)) return K;
     const Vec3& da = (*p.sets)[a].direction;
     const Vec3& db = (*p.sets)[b].direction;
     if (p.shell && (db.dot(e.tf) < 0.0 || da.dot(e.tg) < 0.0)) return K;
     return e.length;
   }
+  double pairwise(const RefEdge& e, int a, int b) const {
+    return pairwiseFlags(e, a, flags(e.f, a), b, flags(e.g, b));
+  }
 
-  Energy energy(const std::vector<int>& labels) const {
+  /// Per face: its set flags under its label (-1 if its label's set lacks it).
+  std::vector<int> flagsOf(const std::vector<int>& labels) const {
+    std::vector<int> out(labels.size());
+    for (size_t f = 0; f < labels.size(); ++f) out[f] = flags(static_cast<int>(f), labels[f]);
+    return out;
+  }
+
+  /// Eq. 5 given each face's flags under its label (flagsOf).
+  Energy energyWith(const std::vector<int>& labels, const std::vector<int>& fl) const {
     Energy E;
     std::vector<char> used(p.sets->size(), 0);
     for (size_t f = 0; f < labels.size(); ++f) {
       used[labels[f]] = 1;
-      if (!allowed(static_cast<int>(f), labels[f])) ++E.hard;
+      if (!allowedFlags(static_cast<int>(f), fl[f])) ++E.hard;
     }
     for (const RefEdge& e : edges) {
-      const double v = pairwise(e, labels[e.f], labels[e.g]);
+      const double v = pairwiseFlags(e, labels[e.f], fl[e.f], labels[e.g], fl[e.g]);
       if (v == K) ++E.hard;
       else E.seam += v;
     }
     for (char u : used) E.labelCost += u ? p.lambda : 0.0;
     return E;
   }
+  Energy energy(const std::vector<int>& labels) const { return energyWith(labels, flagsOf(labels)); }
 };
+
+/// Flags of every face under label alpha (-1 outside L_alpha): one pass over the set.
+std::vector<int> denseFlags(const RefProblem& rp, int nf, int alpha) {
+  std::vector<int> out(nf, -1);
+  const CandidateSet& s = (*rp.p.sets)[alpha];
+  for (size_t i = 0; i < s.faces.size(); ++i) out[s.faces[i]] = s.flags[i];
+  return out;
+}
 
 /// The expansion move on alpha over a graph with every face as a node; faces
 /// that cannot take alpha are pinned to "keep" by a prohibitive t-link.
-std::vector<int> expansionMove(const RefProblem& rp, const std::vector<int>& labels, int alpha) {
+/// The move with each face's flags under its label (cur) and under alpha (alt) given.
+std::vector<int> expansionMove(const RefProblem& rp, const std::vector<int>& labels, const std::vector<int>& cur,
+                               const std::vector<int>& alt, int alpha) {
   const int nf = static_cast<int>(labels.size());
   const int nl = static_cast<int>(rp.p.sets->size());
   const double pin = rp.K * (static_cast<double>(rp.edges.size()) + 2.0);
@@ -119,10 +144,12 @@ std::vector<int> expansionMove(const RefProblem& rp, const std::vector<int>& lab
   g.add_node(nf + nl + 1);  // faces, one label-cost node per label, one for alpha
   std::vector<double> e0(nf + nl + 1, 0.0), e1(nf + nl + 1, 0.0);
   for (int f = 0; f < nf; ++f)
-    if (labels[f] != alpha && !rp.allowed(f, alpha)) e1[f] += pin;
+    if (labels[f] != alpha && !rp.allowedFlags(f, alt[f])) e1[f] += pin;
   for (const RefEdge& e : rp.edges) {
     const int a = labels[e.f], b = labels[e.g];
-    const double A = rp.pairwise(e, a, b), B = rp.pairwise(e, a, alpha), C = rp.pairwise(e, alpha, b), D = 0.0;
+    const double A = rp.pairwiseFlags(e, a, cur[e.f], b, cur[e.g]);
+    const double B = rp.pairwiseFlags(e, a, cur[e.f], alpha, alt[e.g]);
+    const double C = rp.pairwiseFlags(e, alpha, alt[e.f], b, cur[e.g]), D = 0.0;
     // E = A + (C - A) x_f + (D - C) x_g + (B + C - A - D)(1 - x_f) x_g
     e1[e.f] += C - A;
     e1[e.g] += D - C;
@@ -147,6 +174,11 @@ std::vector<int> expansionMove(const RefProblem& rp, const std::vector<int>& lab
   for (int f = 0; f < nf; ++f)
     if (g.what_segment(f) == Graph::SINK) next[f] = alpha;
   return next;
+}
+
+[[maybe_unused]] std::vector<int> expansionMove(const RefProblem& rp, const std::vector<int>& labels, int alpha) {
+  const int nf = static_cast<int>(labels.size());
+  return expansionMove(rp, labels, rp.flagsOf(labels), denseFlags(rp, nf, alpha), alpha);
 }
 
 std::vector<int> initialLabels(const RefProblem& rp, const std::vector<int>& order) {
@@ -183,14 +215,23 @@ Energy referenceAlphaExpansion(const SegmentationProblem& problem, const std::ve
     if (l < 0 || l >= nl || seen[l]++) throw InputError("reference alpha-expansion: label order is not a permutation");
   if (static_cast<int>(order.size()) != nl) throw InputError("reference alpha-expansion: label order is not a permutation");
   std::vector<int> labels = initialLabels(rp, order);
-  Energy energy = rp.energy(labels);
+  std::vector<int> cur = rp.flagsOf(labels);
+  Energy energy = rp.energyWith(labels, cur);
+  const int nf = static_cast<int>(labels.size());
   for (int cycle = 0; cycle < 50; ++cycle) {
     bool improved = false;
     for (int alpha : order) {
-      std::vector<int> next = expansionMove(rp, labels, alpha);
-      const Energy e = rp.energy(next);
+      // Dense flag arrays instead of a search per lookup: still the whole
+      // mesh's graph and a from-scratch energy for every expansion.
+      const std::vector<int> alt = denseFlags(rp, nf, alpha);
+      std::vector<int> next = expansionMove(rp, labels, cur, alt, alpha);
+      std::vector<int> nextFlags = cur;
+      for (int f = 0; f < nf; ++f)
+        if (next[f] != labels[f]) nextFlags[f] = alt[f];
+      const Energy e = rp.energyWith(next, nextFlags);
       if (e.hard < energy.hard || (e.hard == energy.hard && e.finite() < energy.finite() - 1e-12 * rp.K)) {
         labels = std::move(next);
+        cur = std::move(nextFlags);
         energy = e;
         improved = true;
       }

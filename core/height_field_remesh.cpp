@@ -363,8 +363,8 @@ bool patchMatchesCycles(const std::vector<Face>& tris, const std::vector<std::ve
 // their faces are in the region) that the new surface keeps at their own
 // position: their star is counter-clockwise in projection (it is a piece of
 // height field already, typically a ring the region grew by), and no other
-// face of the region covers their projection at or above their height (the
-// upper sheet of a fold survives, the sheets under it go). The triangulation
+// face of the region that could survive covers their projection at or above
+// their height (the upper sheet of a fold survives, the sheets under it go). The triangulation
 // then interpolates the heights of these vertices (Sec 6.4) instead of
 // spanning the hole with a flat lid; any heights are valid, since every new
 // face is counter-clockwise in the plane. Expected linear in the region: the
@@ -386,16 +386,31 @@ std::vector<int> PartRemesher::keptInteriorVertices(const Region& r, const std::
   interior.erase(std::remove_if(interior.begin(), interior.end(), [&](int v) { return !starIsHeightField(v); }),
                  interior.end());
   if (interior.empty()) return interior;
+  // Only faces that could survive as they are cover a vertex: counter-clockwise,
+  // all three corners on the boundary or candidates themselves. The faces of a
+  // folded vertex's star go anyway and must not drop the vertices they fold over.
+  const auto candidate = [&](int v) {
+    return std::binary_search(boundaryVerts.begin(), boundaryVerts.end(), v) ||
+           std::binary_search(interior.begin(), interior.end(), v);
+  };
+  std::vector<int> covering;
+  for (const int f : r.faces) {
+    const Face& t = mesh_.F[f];
+    if (orientation2D(points_[t[0]], points_[t[1]], points_[t[2]]) > 0 && candidate(t[0]) && candidate(t[1]) &&
+        candidate(t[2]))
+      covering.push_back(f);
+  }
+  if (covering.empty()) return interior;
 
-  // Uniform grid of about one region face per cell.
-  Vec2 lo = points_[mesh_.F[r.faces[0]][0]], hi = lo;
-  for (const int f : r.faces)
+  // Uniform grid of about one covering face per cell.
+  Vec2 lo = points_[mesh_.F[covering[0]][0]], hi = lo;
+  for (const int f : covering)
     for (const int v : mesh_.F[f]) lo = lo.cwiseMin(points_[v]), hi = hi.cwiseMax(points_[v]);
-  const int n = std::max(1, static_cast<int>(std::sqrt(static_cast<double>(r.faces.size()))));
+  const int n = std::max(1, static_cast<int>(std::sqrt(static_cast<double>(covering.size()))));
   const Vec2 size = (hi - lo).cwiseMax(Vec2::Constant(1e-300));
   const auto cell = [&](double x, double l, double s) { return std::clamp(static_cast<int>((x - l) / s * n), 0, n - 1); };
   std::vector<std::vector<int>> grid(static_cast<size_t>(n) * n);
-  for (const int f : r.faces) {
+  for (const int f : covering) {
     const Face& t = mesh_.F[f];
     Vec2 a = points_[t[0]].cwiseMin(points_[t[1]]).cwiseMin(points_[t[2]]);
     Vec2 b = points_[t[0]].cwiseMax(points_[t[1]]).cwiseMax(points_[t[2]]);
@@ -409,10 +424,8 @@ std::vector<int> PartRemesher::keptInteriorVertices(const Region& r, const std::
       const Face& t = mesh_.F[f];
       if (t[0] == v || t[1] == v || t[2] == v) continue;
       const Vec2 &a = points_[t[0]], &b = points_[t[1]], &c = points_[t[2]];
-      const int o = orientation2D(a, b, c);
-      if (o == 0) continue;  // vertical: covers no area
-      const int s0 = orientation2D(a, b, p), s1 = orientation2D(b, c, p), s2 = orientation2D(c, a, p);
-      if (s0 * o < 0 || s1 * o < 0 || s2 * o < 0) continue;  // p outside (closed test: on an edge counts)
+      // Counter-clockwise (see covering); closed test: p on an edge counts.
+      if (orientation2D(a, b, p) < 0 || orientation2D(b, c, p) < 0 || orientation2D(c, a, p) < 0) continue;
       // Height of the face above p (barycentric in the plane).
       const double area = (b - a).x() * (c - a).y() - (b - a).y() * (c - a).x();
       const double wb = ((p - a).x() * (c - a).y() - (p - a).y() * (c - a).x()) / area;

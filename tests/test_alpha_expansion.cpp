@@ -335,6 +335,48 @@ TEST(AlphaExpansion, SkippingNeverChangesTheResult) {
   }
 }
 
+TEST(AlphaExpansion, GraphReductionNeverChangesTheResult) {
+  // pinKeepers drops faces that no improving move can switch: with and without
+  // it every run must take the same moves (the lambdas make label costs and
+  // seams trade off; the constraints add hard terms next to the variables).
+  int64_t nodesWith = 0, nodesWithout = 0;
+  for (int seed = 1; seed <= 6; ++seed) {
+    Scene s = randomScene(seed + 30);
+    SegmentationProblem p = s.problem(seed % 3 == 0 ? 0.0 : seed % 3 == 1 ? 0.3 : 1000.0, seed % 2 == 0);
+    if (seed > 2) p.constraints = randomConstraints(s, seed);
+    AlphaExpansionOptions full;
+    full.reduceGraph = false;
+    AlphaExpansionSolver a(p), b(p, full);
+    a.initializeRandom(seed);
+    b.initializeRandom(seed);
+    a.run();
+    b.run();
+    EXPECT_EQ(a.labels(), b.labels()) << "seed " << seed;
+    expectSameEnergy(a.energy(), b.energy());
+    nodesWith += a.stats().graphNodes;
+    nodesWithout += b.stats().graphNodes;
+  }
+  EXPECT_LT(nodesWith, nodesWithout) << "the reduction removes variables somewhere";
+}
+
+TEST(AlphaExpansion, ReferenceFromTheSameStartReachesTheSameEnergy) {
+  // What `parting bench` checks: plain full cycles started from our initial
+  // labeling and label order end at our energy (skipping is exact).
+  for (int seed = 1; seed <= 3; ++seed) {
+    Scene s = randomScene(seed + 40);
+    SegmentationProblem p = s.problem(seed == 1 ? 0.0 : 0.3, seed != 2);
+    AlphaExpansionSolver solver(p);
+    solver.initializeRandom(seed);
+    const std::vector<int> order = solver.labelOrder();
+    solver.run();
+    std::vector<int> labels;
+    const Energy ref = bench::referenceAlphaExpansion(p, order, &labels);
+    expectSameEnergy(ref, evaluateEnergy(p, labels));
+    EXPECT_EQ(solver.energy().hard, ref.hard) << "seed " << seed;
+    EXPECT_NEAR(solver.energy().finite(), ref.finite(), 1e-9 * (1 + ref.finite())) << "seed " << seed;
+  }
+}
+
 TEST(AlphaExpansion, DeterministicForAnyThreadCount) {
   Scene s = randomScene(5);
   SegmentationProblem p = s.problem(0.3, true);

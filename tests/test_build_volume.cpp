@@ -72,6 +72,34 @@ TEST(FitsBuildVolume, StickFitsDiagonallyAndHeightAlongD) {
   EXPECT_TRUE(fitsBuildVolume({{1, 2, 3}}, Vec3::UnitZ(), Vec3(0, 0, 0)));
 }
 
+TEST(FitsBuildVolume, NarrowDiagonalWindowIsFound) {
+  // A stick that fits a square only within a hair of 45 degrees: both ends of
+  // the feasible angle interval are caliper crossings, which round-off can put
+  // just outside it (seen on igea's trimmed sets), so the search must not rely
+  // on evaluating them exactly.
+  const double length = 1.0, thick = 0.01;
+  const double tight = (length + thick) / std::sqrt(2.0);
+  int found = 0, total = 0;
+  for (double margin : {1e-5, 1e-6, 1e-7}) {
+    for (int k = 0; k < 24; ++k) {
+      const double turn = 0.1 + k * 0.13;  // generic orientations of the stick in the plane
+      const std::vector<Vec3> pts = rectangle(length, thick, turn);
+      const double side = tight * (1.0 + margin);
+      const BuildVolumePlacement p = placeInBuildVolume(pts, Vec3::UnitZ(), Vec3(side, side, 1.0), 0.0);
+      ++total;
+      if (!p.fits) continue;
+      ++found;
+      const Vec3 e = extentsAt(pts, Vec3::UnitZ(), p.angle);
+      EXPECT_LE(e.x(), side * (1 + 1e-12));
+      EXPECT_LE(e.y(), side * (1 + 1e-12));
+    }
+    // Just below the diagonal width nothing fits.
+    const double below = tight * (1.0 - margin);
+    EXPECT_FALSE(placeInBuildVolume(rectangle(length, thick, 0.3), Vec3::UnitZ(), Vec3(below, below, 1.0), 0.0).fits);
+  }
+  EXPECT_EQ(found, total);
+}
+
 TEST(FitsBuildVolume, AgreesWithDenseAngleSearch) {
   std::mt19937 rng(11);
   std::uniform_real_distribution<double> u(-1.0, 1.0);

@@ -135,6 +135,27 @@ TEST(HeightFieldRemesh, FoldedFacesAreReplacedByAHeightField) {
     if (r.sourceFace[f] >= 0) EXPECT_GT(r.sourceFace[f], r.sourceFace[f - 1]);
 }
 
+// Sec 6.4 interpolates heights inside the hole: the region grows by rings of
+// faces that are fine (d.n > 0, not covered), and their inner vertices must
+// stay where they are rather than vanish under a flat lid. One pushed vertex
+// folds its star over its neighbours; only that vertex may go.
+TEST(HeightFieldRemesh, GrownRingsKeepTheirInteriorVertices) {
+  const int n = 16;
+  TriMesh m = makeWavyGrid(n);
+  fold(m, n, 8, 8, {1.6, 0.3});
+  const MeshTopology topo = buildTopology(m);
+  const std::vector<int> facePart(m.numFaces(), 0);
+  const std::vector<Vec3> dirs = {Vec3::UnitZ()};
+  const RemeshResult r = remeshHeightField(m, topo, facePart, dirs);
+  ASSERT_TRUE(r.failures.empty()) << r.failures.front();
+  EXPECT_EQ(r.remeshedRegions, 1);
+  EXPECT_GT(r.removedFaces, 6);  // more than the star of the folded vertex: the region grew
+  EXPECT_EQ(m.numVertices() - r.mesh.numVertices(), 1);  // only the folded vertex is gone
+  EXPECT_EQ(violating(r.mesh, r.facePart, dirs), 0);
+  EXPECT_EQ(overlappingPairs(r.mesh, r.facePart, dirs, 0), 0u);
+  for (int v = 0; v < r.mesh.numVertices(); ++v) EXPECT_TRUE(r.mesh.V[v] == m.V[r.sourceVertex[v]]);
+}
+
 TEST(HeightFieldRemesh, PartBoundaryEdgesAreKeptExactly) {
   // Two parts meeting along x = 0.5; folds right next to the seam on both sides,
   // the right part with a tilted direction.

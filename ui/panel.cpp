@@ -90,10 +90,16 @@ void statisticsSection(EditorState& s) {
     ImGui::Text("faces %d  vertices %d", s.mesh->loaded.mesh.numFaces(), s.mesh->loaded.mesh.numVertices());
   }
   if (const Snapshot* snap = s.snapshot.get()) {
-    ImGui::Text("candidate sets %d  expansions %lld", snap->setCount, static_cast<long long>(snap->expansions));
     if (snap->parts) ImGui::Text("parts %zu", snap->parts->faceCounts.size());
-    ImGui::Text("energy: seam %.4f  labels %.1f  hard %lld", snap->energy.seam, snap->energy.labelCost,
-                static_cast<long long>(snap->energy.hard));
+    if (snap->setsReady) {
+      ImGui::Text("candidate sets %d  expansions %lld", snap->setCount, static_cast<long long>(snap->expansions));
+      ImGui::Text("energy: seam %.4f  labels %.1f  hard %lld", snap->energy.seam, snap->energy.labelCost,
+                  static_cast<long long>(snap->energy.hard));
+      ImGui::Text("last stage %.2f s", snap->stageSeconds);
+    } else if (!snap->labels.empty()) {
+      // A reopened session: its labeling shows before the sets are recomputed.
+      ImGui::TextDisabled("labeling from the session; Run recomputes the sets");
+    }
     if (snap->converged) ImGui::TextColored(ImVec4(0.5f, 1, 0.5f, 1), "converged");
     if (snap->deformed) {
       ImGui::Text("ARAP residual %.4g  violating %d -> %d  remeshed %d", snap->deformed->arapResidual,
@@ -107,11 +113,12 @@ void partSection(EditorState& s) {
   const Snapshot* snap = s.snapshot.get();
   if (!snap || !snap->parts || !ImGui::CollapsingHeader("Parts", ImGuiTreeNodeFlags_DefaultOpen)) return;
   const DisplayParts& parts = *snap->parts;
-  if (!ImGui::BeginTable("parts", 5, ImGuiTableFlags_RowBg | ImGuiTableFlags_ScrollY, ImVec2(0, 160))) return;
+  if (!ImGui::BeginTable("parts", 5, ImGuiTableFlags_RowBg | ImGuiTableFlags_ScrollY | ImGuiTableFlags_SizingFixedFit,
+                         ImVec2(0, 160))) return;
   ImGui::TableSetupColumn("part");
   ImGui::TableSetupColumn("faces");
   ImGui::TableSetupColumn("area");
-  ImGui::TableSetupColumn("(C1) viol.");
+  ImGui::TableSetupColumn("C1 viol.");
   ImGui::TableSetupColumn("direction");
   ImGui::TableHeadersRow();
   for (size_t p = 0; p < parts.faceCounts.size(); ++p) {
@@ -133,7 +140,7 @@ void partSection(EditorState& s) {
     ImGui::Text("%d", parts.violating[p]);
     ImGui::TableNextColumn();
     const Vec3& d = parts.directions[p];
-    ImGui::Text("%+.2f %+.2f %+.2f", d.x(), d.y(), d.z());
+    ImGui::Text("%+.2f %+.2f %+.2f", d.x(), d.y(), d.z());  // unit fabrication direction
   }
   ImGui::EndTable();
 }
