@@ -1,6 +1,7 @@
 #include "app/editor.h"
 
 #include "app/editor_imgui_renderer.h"
+#include "app/editor_scene_cache.h"
 #include "app/editor_script.h"
 #include "app/gl_context.h"
 #include "app/session_io.h"
@@ -45,7 +46,7 @@ std::string jsonArray(const std::vector<float>& values) {
 class EditorApp : public ScriptHost {
  public:
   explicit EditorApp(const EditorArgs& args)
-      : window_(args.width, args.height, "parting"), renderer_(window_.gl()) {
+      : window_(args.width, args.height, "parting"), renderer_(window_.gl()), sceneView_(window_.gl()) {
     glfwSetWindowUserPointer(window_.window(), this);
     glfwSetKeyCallback(window_.window(), onKey);
     glfwSetScrollCallback(window_.window(), onScroll);
@@ -107,6 +108,7 @@ class EditorApp : public ScriptHost {
   EditorState state_;
   GlfwWindowContext window_;
   Renderer renderer_;
+  CachedSceneView sceneView_;
   std::unique_ptr<ImGuiGlRenderer> imguiRenderer_;
   SceneSync sync_;
   Scene scene_;
@@ -114,7 +116,9 @@ class EditorApp : public ScriptHost {
   OptimizationWorker worker_;
   std::unique_ptr<EditorScript> script_;
   uint64_t shownGeneration_ = 0;
-  float glMilliseconds_ = 0.0f;  ///< GL submission + present of the last frame (llvmpipe rasterizes here)
+  float glMilliseconds_ = 0.0f;
+  Clock::time_point lastPull_{};  ///< when the last snapshot was taken
+  Clock::duration lastRedrawCost_{};  ///< GL time of the last scene redraw  ///< GL submission + present of the last frame (llvmpipe rasterizes here)
   double lastX_ = 0, lastY_ = 0;
   bool dragging_ = false;
   std::optional<PendingEdit> pendingEdit_;
@@ -189,6 +193,14 @@ void EditorApp::onKey(GLFWwindow* w, int key, int, int action, int mods) {
 
 void EditorApp::pullSnapshot() {
   if (worker_.generation() == shownGeneration_) return;
+  // A new labeling means a scene redraw, which on llvmpipe costs ~200 ms for a
+  // 270k-face mesh. Taking snapshots at most once per 4 redraw costs leaves
+  // most frames cheap (cached scene), so the panel stays responsive while the
+  // worker publishes every 30 ms; on a GPU the cost is ~1 ms and every
+  // snapshot is taken.
+  const auto now = Clock::now();
+  if (now - lastPull_ < 4 * lastRedrawCost_) return;
+  lastPull_ = now;
   std::shared_ptr<const Snapshot> snap = worker_.latest();
   shownGeneration_ = snap->generation;
   // Keep a restored session's labeling on screen until the worker has its own.
@@ -318,8 +330,10 @@ void EditorApp::drawFrame() {
   sync_.update(state_, scene_);
   window_.gl().BindFramebuffer(GL_FRAMEBUFFER, 0);
   const auto t1 = Clock::now();
-  renderer_.draw(scene_, state_.camera, viewportX(), 0, window_.width() - viewportX(), window_.height());
+  const bool redrawn =
+      sceneView_.draw(renderer_, scene_, state_.camera, viewportX(), window_.width() - viewportX(), window_.height());
   const auto t2 = Clock::now();
+  if (redrawn) lastRedrawCost_ = t2 - t1;
   imguiRenderer_->render(ImGui::GetDrawData(), window_.width(), window_.height());
   const auto t3 = Clock::now();
   window_.swapBuffers();
@@ -327,8 +341,8 @@ void EditorApp::drawFrame() {
   glMilliseconds_ = std::chrono::duration<float, std::milli>(t4 - t1).count();
   if (std::getenv("PARTING_FRAME_DEBUG")) {
     auto ms = [](auto a, auto b) { return std::chrono::duration<double, std::milli>(b - a).count(); };
-    std::fprintf(stderr, "frame: ui %.1f scene %.1f imgui %.1f swap %.1f ms\n", ms(t0, t1), ms(t1, t2), ms(t2, t3),
-                 ms(t3, t4));
+    std::fprintf(stderr, "frame: ui %.1f scene %.1f%s imgui %.1f swap %.1f ms\n", ms(t0, t1), ms(t1, t2),
+                 redrawn ? "" : " (cached)", ms(t2, t3), ms(t3, t4));
   }
 }
 

@@ -125,6 +125,9 @@ void EditorScript::tick(ScriptHost& host, double now) {
     if (!done) return;  // waiting: the UI draws a frame and we come back
     ++next_;
     waiting_ = false;
+    // A load takes seconds on a big mesh: `now` is stale after it, so the
+    // next command (often a wait) starts in the next frame.
+    if (line.words[0] == "load") return;
   }
 }
 

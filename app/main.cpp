@@ -63,13 +63,13 @@ int finishPipelineOptions(PipelineOptions& o, const std::string& buildVolume, bo
   return kExitOk;
 }
 
+#ifdef PARTING_WITH_EDITOR
 bool hasDisplay() {
   const char* x = std::getenv("DISPLAY");
   const char* w = std::getenv("WAYLAND_DISPLAY");
   return (x && *x) || (w && *w);
 }
 
-#ifdef PARTING_WITH_EDITOR
 // "WxH" -> (W, H); false if the text is not two positive integers.
 bool parseSize(const std::string& text, int& width, int& height) {
   std::stringstream ss(text);

@@ -3,13 +3,6 @@
 #include "core/errors.h"
 #include "ui/constraint_check.h"
 
-#include <tbb/task_arena.h>
-#include <tbb/task_scheduler_observer.h>
-
-#include <sys/resource.h>
-#include <sys/syscall.h>
-#include <unistd.h>
-
 #include <chrono>
 #include <cmath>
 #include <deque>
@@ -19,30 +12,6 @@ namespace parting {
 
 namespace {
 using Clock = std::chrono::steady_clock;
-
-/// Nice value of the worker and of the pool threads running its stages. On a
-/// 2-core machine the worker's parallel stages would otherwise take the cores
-/// from the UI thread and from llvmpipe's rasterizer threads, and frames stretch
-/// to hundreds of ms; at nice 10 the scheduler gives the UI ~10x the weight
-/// while the worker still gets every idle cycle.
-constexpr int kWorkerNice = 5;
-
-/// Lowers the calling thread's priority (Linux: the nice value is per thread).
-/// Best effort: failure only costs responsiveness.
-void lowerThreadPriority() {
-  const auto tid = static_cast<id_t>(syscall(SYS_gettid));
-  (void)setpriority(PRIO_PROCESS, tid, kWorkerNice);
-}
-
-/// Lowers every thread that joins the worker's arena. A pool thread keeps the
-/// lower priority afterwards; in the editor process only the worker runs
-/// parallel stages, so nothing else is slowed.
-class LowPriorityObserver : public tbb::task_scheduler_observer {
- public:
-  explicit LowPriorityObserver(tbb::task_arena& arena) : tbb::task_scheduler_observer(arena) { observe(true); }
-  ~LowPriorityObserver() override { observe(false); }
-  void on_scheduler_entry(bool) override { lowerThreadPriority(); }
-};
 
 }  // namespace
 
@@ -109,12 +78,7 @@ OptimizationWorker::OptimizationWorker(const WorkerOptions& options)
   auto first = std::make_shared<Snapshot>();
   first->stage = "idle";
   channel_.publish(first);
-  thread_ = std::thread([this] {
-    lowerThreadPriority();
-    tbb::task_arena arena;
-    LowPriorityObserver observer(arena);
-    arena.execute([this] { loop(); });
-  });
+  thread_ = std::thread([this] { loop(); });
 }
 
 OptimizationWorker::~OptimizationWorker() {

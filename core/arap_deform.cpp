@@ -528,8 +528,12 @@ ArapResult deformParts(const TriMesh& mesh, const MeshTopology& topo, const std:
     });
     progress.report("arap", double(it + 1) / options.iterations);
   }
+  result.partResidual.assign(numParts, 0.0);
   for (size_t s = 0; s < solvers.size(); ++s)
-    if (ready[s]) result.residual += solvers[s]->residual(result.V);
+    if (ready[s]) {
+      result.partResidual[solverPart[s]] = solvers[s]->residual(result.V);
+      result.residual += result.partResidual[solverPart[s]];
+    }
   result.secondsIterations = secondsSince(iterStart);
 
   result.violatingAfter = countViolations(mesh, result.V, facePart, directions, options.tolerance);

@@ -50,6 +50,7 @@ struct ArapOptions {
 struct ArapResult {
   std::vector<Vec3> V;            ///< #V deformed positions, whole mesh (bit-identical where nothing moved)
   double residual = 0.0;          ///< Eq. 13 after the last global step with the last rotations, summed over parts
+  std::vector<double> partResidual;  ///< per part: its share of `residual` (0 for parts that were not solved)
   int violatingBefore = 0;        ///< faces violating (C1) for their part's direction in the input
   int violatingAfter = 0;         ///< faces violating (C1) for their part's direction after deformation
   int deformedParts = 0;          ///< parts that had violating faces and free vertices, i.e. that were solved

@@ -361,10 +361,11 @@ bool patchMatchesCycles(const std::vector<Face>& tris, const std::vector<std::ve
 
 // The interior vertices of a region (on none of its boundary cycles, so all
 // their faces are in the region) that the new surface keeps at their own
-// position: their star is counter-clockwise in projection (it is a piece of
-// height field already, typically a ring the region grew by), and no other
-// face of the region that could survive covers their projection at or above
-// their height (the upper sheet of a fold survives, the sheets under it go). The triangulation
+// position: some face of their star is counter-clockwise in projection (they
+// lie on a front-facing sheet, typically a ring the region grew by, not inside
+// a flipped patch), and no other face of the region that could survive covers
+// their projection at or above their height (the upper sheet of a fold
+// survives, the sheets under it go). The triangulation
 // then interpolates the heights of these vertices (Sec 6.4) instead of
 // spanning the hole with a flat lid; any heights are valid, since every new
 // face is counter-clockwise in the plane. Expected linear in the region: the
@@ -376,19 +377,19 @@ std::vector<int> PartRemesher::keptInteriorVertices(const Region& r, const std::
       if (!std::binary_search(boundaryVerts.begin(), boundaryVerts.end(), v)) interior.push_back(v);
   std::sort(interior.begin(), interior.end());
   interior.erase(std::unique(interior.begin(), interior.end()), interior.end());
-  const auto starIsHeightField = [&](int v) {
+  const auto onFrontSheet = [&](int v) {
     for (int j = adj_.faceStart[v]; j < adj_.faceStart[v + 1]; ++j) {
       const Face& t = mesh_.F[adj_.faces[j]];
-      if (orientation2D(points_[t[0]], points_[t[1]], points_[t[2]]) <= 0) return false;
+      if (orientation2D(points_[t[0]], points_[t[1]], points_[t[2]]) > 0) return true;
     }
-    return true;
+    return false;
   };
-  interior.erase(std::remove_if(interior.begin(), interior.end(), [&](int v) { return !starIsHeightField(v); }),
+  interior.erase(std::remove_if(interior.begin(), interior.end(), [&](int v) { return !onFrontSheet(v); }),
                  interior.end());
   if (interior.empty()) return interior;
   // Only faces that could survive as they are cover a vertex: counter-clockwise,
   // all three corners on the boundary or candidates themselves. The faces of a
-  // folded vertex's star go anyway and must not drop the vertices they fold over.
+  // flipped patch go anyway and must not drop the vertices they fold over.
   const auto candidate = [&](int v) {
     return std::binary_search(boundaryVerts.begin(), boundaryVerts.end(), v) ||
            std::binary_search(interior.begin(), interior.end(), v);

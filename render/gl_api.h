@@ -85,7 +85,8 @@ namespace parting {
   X(PFNGLDELETERENDERBUFFERSPROC, DeleteRenderbuffers)              \
   X(PFNGLBINDRENDERBUFFERPROC, BindRenderbuffer)                    \
   X(PFNGLRENDERBUFFERSTORAGEPROC, RenderbufferStorage)              \
-  X(PFNGLCHECKFRAMEBUFFERSTATUSPROC, CheckFramebufferStatus)
+  X(PFNGLCHECKFRAMEBUFFERSTATUSPROC, CheckFramebufferStatus)        \
+  X(PFNGLBLITFRAMEBUFFERPROC, BlitFramebuffer)
 
 /// Function table of one GL context. Call as `gl.Clear(GL_COLOR_BUFFER_BIT)`.
 struct GlApi {

@@ -290,7 +290,10 @@ void Renderer::draw(const Scene& scene, const Camera& camera, int x, int y, int 
   r.solids.clear();
   r.lines.clear();
   if (v.arrows) {
-    for (size_t p = 0; p < parts.size(); ++p) {
+    // Parts come largest first. A random start labeling has thousands of tiny
+    // parts; their arrows would hide the model and cost a frame on llvmpipe.
+    constexpr size_t kMaxArrows = 64;
+    for (size_t p = 0; p < std::min(parts.size(), kMaxArrows); ++p) {
       const Vec3 origin = parts[p].anchor + explodeOffset(parts[p], v.explode, gpu.diagonal);
       const Eigen::Vector3f c = static_cast<int>(p) == v.selectedPart ? Eigen::Vector3f(1, 1, 1) : parts[p].color;
       addArrow(r.solids, origin, parts[p].direction, 0.18 * gpu.diagonal, c);

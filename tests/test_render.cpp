@@ -4,6 +4,7 @@
 // between Mesa versions in edge pixels, while a render -> change -> change back
 // -> render cycle must reproduce the first image (this also tests the dirty
 // flags: stale GPU data would show as a difference).
+#include "app/editor_scene_cache.h"
 #include "app/gl_context.h"
 #include "core/mesh_io.h"
 #include "core/mesh_topology.h"
@@ -251,6 +252,36 @@ TEST_F(RenderTest, RealMeshRenders) {
     for (int x = 0; x < kW; ++x) covered += !near(image.pixel(x, y), scene.view.background, 2);
   EXPECT_GT(covered, kW * kH / 10);
   EXPECT_LT(covered, kW * kH);
+}
+
+// The editor's cached view (app/editor_scene_cache.h): a copied frame equals
+// a fresh render, and every input of the image invalidates the cache.
+TEST_F(RenderTest, CachedViewRedrawsExactlyWhenTheSceneChanges) {
+  SphereScene s;
+  CachedSceneView view(context_->gl());
+  const int x0 = 40, w = kW - x0;
+  auto drawCached = [&](bool expectRedraw) {
+    EXPECT_EQ(view.draw(*renderer_, s.scene, s.camera, x0, w, kH), expectRedraw);
+    return readFramebuffer(context_->gl(), kW, kH);
+  };
+  const Image first = drawCached(true);
+  const Image copied = drawCached(false);
+  EXPECT_EQ(first.rgba, copied.rgba) << "a copied frame must equal the rendered one";
+  renderer_->draw(s.scene, s.camera, x0, 0, w, kH);
+  const Image direct = readFramebuffer(context_->gl(), kW, kH);
+  EXPECT_EQ(first.rgba, direct.rgba) << "the cached view must look like a direct draw";
+  s.camera.orbit(5, 0, kH);
+  drawCached(true);
+  drawCached(false);
+  s.repack(std::vector<uint8_t>(s.mesh.numFaces(), 1), {});
+  drawCached(true);
+  s.scene.view.explode = 0.3f;
+  drawCached(true);
+  s.scene.view.brush = BrushCursor{Vec3::UnitX(), Vec3::UnitX(), 0.2, false};
+  drawCached(true);
+  s.scene.view.brush->erase = true;
+  drawCached(true);
+  EXPECT_NE(sceneKey(s.scene, s.camera, w, kH), sceneKey(s.scene, s.camera, w + 1, kH));
 }
 
 TEST_F(RenderTest, LargeMeshFramesAreFastAfterUpload) {

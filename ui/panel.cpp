@@ -109,6 +109,29 @@ void statisticsSection(EditorState& s) {
   ImGui::Text("frame %.1f ms (p99 %.1f ms)", s.frames.last(), s.frames.percentile(0.99));
 }
 
+/// One row of the part list; clicking it selects (or deselects) the part.
+void partRow(EditorState& s, const DisplayParts& parts, size_t p) {
+  ImGui::TableNextRow();
+  ImGui::TableNextColumn();
+  const Eigen::Vector3f c = partColor(static_cast<int>(p));
+  ImGui::ColorButton("##c", ImVec4(c.x(), c.y(), c.z(), 1), ImGuiColorEditFlags_NoTooltip, ImVec2(12, 12));
+  ImGui::SameLine();
+  char label[32];
+  std::snprintf(label, sizeof label, "%zu", p);
+  if (ImGui::Selectable(label, s.selectedPart == static_cast<int>(p), ImGuiSelectableFlags_SpanAllColumns)) {
+    s.selectedPart = s.selectedPart == static_cast<int>(p) ? -1 : static_cast<int>(p);
+  }
+  ImGui::TableNextColumn();
+  ImGui::Text("%d", parts.faceCounts[p]);
+  ImGui::TableNextColumn();
+  ImGui::Text("%.4g", parts.areas[p]);
+  ImGui::TableNextColumn();
+  ImGui::Text("%d", parts.violating[p]);
+  ImGui::TableNextColumn();
+  const Vec3& d = parts.directions[p];
+  ImGui::Text("%+.2f %+.2f %+.2f", d.x(), d.y(), d.z());  // unit fabrication direction
+}
+
 void partSection(EditorState& s) {
   const Snapshot* snap = s.snapshot.get();
   if (!snap || !snap->parts || !ImGui::CollapsingHeader("Parts", ImGuiTreeNodeFlags_DefaultOpen)) return;
@@ -121,26 +144,11 @@ void partSection(EditorState& s) {
   ImGui::TableSetupColumn("C1 viol.");
   ImGui::TableSetupColumn("direction");
   ImGui::TableHeadersRow();
-  for (size_t p = 0; p < parts.faceCounts.size(); ++p) {
-    ImGui::TableNextRow();
-    ImGui::TableNextColumn();
-    const Eigen::Vector3f c = partColor(static_cast<int>(p));
-    ImGui::ColorButton("##c", ImVec4(c.x(), c.y(), c.z(), 1), ImGuiColorEditFlags_NoTooltip, ImVec2(12, 12));
-    ImGui::SameLine();
-    char label[32];
-    std::snprintf(label, sizeof label, "%zu", p);
-    if (ImGui::Selectable(label, s.selectedPart == static_cast<int>(p), ImGuiSelectableFlags_SpanAllColumns)) {
-      s.selectedPart = s.selectedPart == static_cast<int>(p) ? -1 : static_cast<int>(p);
-    }
-    ImGui::TableNextColumn();
-    ImGui::Text("%d", parts.faceCounts[p]);
-    ImGui::TableNextColumn();
-    ImGui::Text("%.4g", parts.areas[p]);
-    ImGui::TableNextColumn();
-    ImGui::Text("%d", parts.violating[p]);
-    ImGui::TableNextColumn();
-    const Vec3& d = parts.directions[p];
-    ImGui::Text("%+.2f %+.2f %+.2f", d.x(), d.y(), d.z());  // unit fabrication direction
+  // Only the visible rows are built: a random start labeling has thousands of parts.
+  ImGuiListClipper clipper;
+  clipper.Begin(static_cast<int>(parts.faceCounts.size()));
+  while (clipper.Step()) {
+    for (size_t p = size_t(clipper.DisplayStart); p < size_t(clipper.DisplayEnd); ++p) partRow(s, parts, p);
   }
   ImGui::EndTable();
 }

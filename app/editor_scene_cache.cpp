@@ -1,0 +1,76 @@
+#include "app/editor_scene_cache.h"
+
+namespace parting {
+namespace {
+
+void push(std::vector<double>& k, const Vec3& v) { k.insert(k.end(), {v.x(), v.y(), v.z()}); }
+
+void pushLayer(std::vector<double>& k, const SceneLayer& layer) {
+  // Versions are unique per process (newVersion), so they identify the data.
+  k.insert(k.end(), {static_cast<double>(reinterpret_cast<uintptr_t>(layer.mesh)),
+                     static_cast<double>(layer.geometryVersion), static_cast<double>(layer.faceDataVersion),
+                     static_cast<double>(layer.scalarVersion)});
+}
+
+void pushParts(std::vector<double>& k, const std::vector<ScenePart>& parts) {
+  k.push_back(static_cast<double>(parts.size()));
+  for (const ScenePart& p : parts) {
+    push(k, p.direction);
+    push(k, p.anchor);
+    k.insert(k.end(), {p.color.x(), p.color.y(), p.color.z()});
+  }
+}
+
+}  // namespace
+
+std::vector<double> sceneKey(const Scene& scene, const Camera& camera, int width, int height) {
+  std::vector<double> k = {double(width), double(height)};
+  push(k, camera.target);
+  const Eigen::Quaterniond& q = camera.orientation;
+  k.insert(k.end(), {camera.distance, q.w(), q.x(), q.y(), q.z(), camera.fovYDegrees, camera.sceneRadius});
+  const ViewSettings& v = scene.view;
+  k.insert(k.end(), {double(v.flatShading), double(v.wireframe), double(v.seams), double(v.arrows),
+                     double(v.overlays), double(v.violations), double(v.heatMap), v.heatMax, double(v.showDeformed),
+                     v.explode, double(v.selectedPart), v.background.x(), v.background.y(), v.background.z()});
+  k.push_back(v.buildVolume.has_value());
+  if (v.buildVolume) push(k, *v.buildVolume);
+  k.push_back(v.brush.has_value());
+  if (v.brush) {
+    push(k, v.brush->center);
+    push(k, v.brush->normal);
+    k.insert(k.end(), {v.brush->radius, double(v.brush->erase)});
+  }
+  pushLayer(k, scene.original);
+  pushLayer(k, scene.deformed);
+  pushParts(k, scene.parts);
+  pushParts(k, scene.deformedParts);
+  return k;
+}
+
+bool CachedSceneView::draw(Renderer& renderer, const Scene& scene, const Camera& camera, int x, int width,
+                           int height) {
+  if (width <= 0 || height <= 0) return false;
+  if (!target_ || target_->width() != width || target_->height() != height) {
+    target_ = std::make_unique<GlFramebuffer>(gl_, width, height);
+    key_.clear();
+  }
+  std::vector<double> key = sceneKey(scene, camera, width, height);
+  const bool redraw = key != key_;
+  if (redraw) {
+    target_->bind();
+    renderer.draw(scene, camera, 0, 0, width, height);
+    key_ = std::move(key);
+  }
+  // The window outside the viewport (behind the panel) shows the background.
+  gl_.BindFramebuffer(GL_FRAMEBUFFER, 0);
+  const Eigen::Vector3f& bg = scene.view.background;
+  gl_.ClearColor(bg.x(), bg.y(), bg.z(), 1.0f);
+  gl_.Clear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+  gl_.BindFramebuffer(GL_READ_FRAMEBUFFER, target_->id());
+  gl_.BindFramebuffer(GL_DRAW_FRAMEBUFFER, 0);
+  gl_.BlitFramebuffer(0, 0, width, height, x, 0, x + width, height, GL_COLOR_BUFFER_BIT, GL_NEAREST);
+  gl_.BindFramebuffer(GL_FRAMEBUFFER, 0);
+  return redraw;
+}
+
+}  // namespace parting

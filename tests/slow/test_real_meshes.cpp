@@ -1,0 +1,97 @@
+// End to end on real meshes (issue 2, "Real meshes"): `parting segment` with
+// modest settings, then `parting check --json` on its output. Every part must
+// pass (C1 exact to 1e-9 relative, C2 exact predicates, labels, connectivity),
+// and the deviation must stay bounded.
+//
+// The bounds. The deformation a labeling needs is set by the flipped regions
+// the gamma-relaxation absorbed (Sec 4.1), not by the deformation stage, so
+// the test does not pin a number measured once. It asserts two properties:
+//  * the checker's own limit (CheckOptions::maxDeviation, 5% of the diagonal):
+//    beyond it the output is a different shape, not a deformed one;
+//  * Fig. 8: deforming first (Sec 6) stays closer to the input than remeshing
+//    the same labeling directly (--no-deform, Sec 6.4 alone). The labeling does
+//    not depend on --no-deform, so the two runs differ only in that stage.
+// Measured with --directions 200 --restarts 2 (Dec 2026): spot 4.1% (direct
+// remeshing 5.4%), bimba 2.5%, spot --shell 3.4%.
+#include "tests/support.h"
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+
+namespace parting {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Case {
+  const char* mesh;  // in ../shared/meshes
+  const char* args;  // extra `parting segment` options
+};
+
+class RealMesh : public testing::TestWithParam<Case> {};
+
+TEST_P(RealMesh, SegmentedPartsPassTheCheckAndStayClose) {
+  const Case c = GetParam();
+  const auto path = test::sharedMesh(c.mesh);
+  if (!path) GTEST_SKIP() << c.mesh << " not found";
+  const std::string dir = test::scratchDir(std::string("real_meshes_") + fs::path(c.mesh).stem().string());
+  const std::string out = dir + "/out";
+  const std::string exe = test::partingExecutable();
+  const auto t0 = std::chrono::steady_clock::now();
+  std::string log;
+  const int rc = test::runCommand(exe + " segment '" + *path + "' -o '" + out + "' --directions 200 --restarts 2 " +
+                                      c.args + " --quiet",
+                                  &log);
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  ASSERT_EQ(rc, 0) << log;  // segment runs the checker on its own output too
+
+  std::string checkOut;
+  EXPECT_EQ(test::runCommand(exe + " check '" + *path + "' '" + out + "' --json", &checkOut), 0) << checkOut;
+  const nlohmann::json report = nlohmann::json::parse(checkOut.substr(checkOut.find('{')));
+  EXPECT_TRUE(report.at("ok").get<bool>()) << checkOut;
+  EXPECT_EQ(report.at("problems").get<int>(), 0);
+
+  nlohmann::json result;
+  std::ifstream(out + "/result.json") >> result;
+  const nlohmann::json& totals = result.at("totals");
+  const double hausdorff = report.at("hausdorff").get<double>();
+  std::printf("%s %s: %d parts, C1 violating %d -> %d after ARAP, %d faces remeshed, Hausdorff %.4f of the "
+              "diagonal, %.1f s\n",
+              c.mesh, c.args, totals.at("parts").get<int>(), totals.at("faces_violating_c1_before_deformation").get<int>(),
+              totals.at("faces_violating_c1_after_deformation").get<int>(), totals.at("faces_remeshed").get<int>(),
+              hausdorff, seconds);
+  // The writer (100k samples) and the checker (200k) sample differently; both
+  // estimate the same distance from below.
+  EXPECT_NEAR(hausdorff, totals.at("hausdorff").get<double>(), 0.02 * hausdorff);
+  EXPECT_LE(hausdorff, 0.05);
+
+  // Same labeling, remeshed without deformation: may fail the deviation check
+  // (so its exit code is not asserted), but writes its result.json.
+  const std::string direct = dir + "/direct";
+  test::runCommand(exe + " segment '" + *path + "' -o '" + direct + "' --directions 200 --restarts 2 " + c.args +
+                       " --no-deform --quiet",
+                   &log);
+  nlohmann::json directResult;
+  std::ifstream(direct + "/result.json") >> directResult;
+  ASSERT_TRUE(directResult.contains("totals")) << log;
+  const double directHausdorff = directResult.at("totals").at("hausdorff").get<double>();
+  std::printf("  without deformation: Hausdorff %.4f\n", directHausdorff);
+  EXPECT_LE(totals.at("hausdorff").get<double>(), directHausdorff);
+}
+
+// Small meshes only: together well under a minute on 2 cores.
+INSTANTIATE_TEST_SUITE_P(Shared, RealMesh,
+                         testing::Values(Case{"spot.ply", ""}, Case{"bimba.ply", ""}, Case{"spot.ply", "--shell"}),
+                         [](const testing::TestParamInfo<Case>& info) {
+                           std::string name = fs::path(info.param.mesh).stem().string();
+                           if (std::string(info.param.args).find("shell") != std::string::npos) name += "_shell";
+                           return name;
+                         });
+
+}  // namespace
+}  // namespace parting
