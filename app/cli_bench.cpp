@@ -198,7 +198,10 @@ int runBench(const BenchArgs& args) {
       std::vector<CandidateSet> oursSample = sample;
       Row row;
       row.stage = "occlusion (sample of " + std::to_string(k) + ")";
+      const double cpu0 = cpuNow();
       row.wall = timeOnce([&] { markOccludedFaces(mesh.unit, mesh.topology, oursSample, OcclusionOptions{}); });
+      row.cpu = cpuNow() - cpu0;
+      row.peak = peakRssMiB();
       int64_t pairs = 0;
       std::vector<std::vector<uint8_t>> ref;
       row.reference = timeOnce([&] { ref = bench::referenceOccludedEntries(mesh.unit, sample, &pairs); });

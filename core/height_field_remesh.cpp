@@ -365,11 +365,11 @@ bool patchMatchesCycles(const std::vector<Face>& tris, const std::vector<std::ve
 // lie on a front-facing sheet, typically a ring the region grew by, not inside
 // a flipped patch), and no other face of the region that could survive covers
 // their projection at or above their height (the upper sheet of a fold
-// survives, the sheets under it go). The triangulation
-// then interpolates the heights of these vertices (Sec 6.4) instead of
-// spanning the hole with a flat lid; any heights are valid, since every new
-// face is counter-clockwise in the plane. Expected linear in the region: the
-// cover test uses a uniform grid over the region's projected faces.
+// survives, the sheets under it go). The triangulation then interpolates the
+// heights of these vertices (Sec 6.4) instead of spanning the hole with a flat
+// lid; any heights are valid, since every new face is counter-clockwise in the
+// plane. Expected linear in the region: the cover test uses a uniform grid
+// over the covering faces.
 std::vector<int> PartRemesher::keptInteriorVertices(const Region& r, const std::vector<int>& boundaryVerts) const {
   std::vector<int> interior;
   for (const int f : r.faces)

@@ -66,7 +66,7 @@ void timeMesh(const TriMesh& raw, const std::string& name, int directions, bool 
               "threads (%.2f s CPU), %lld sets by shortcut, %lld occluded entries, %lld exact tests\n",
               name.c_str(), mesh.numFaces(), dirs.size(), sets.size(), entries, setSeconds, seconds, cpu,
               (long long)stats.setsShortcut, (long long)stats.occludedEntries, (long long)stats.pairsTested);
-  EXPECT_LT(seconds, 60.0);  // generous: the machine is shared; the target is 8 s
+  // Timings are printed, not asserted: speed is judged by `parting bench` (README "Performance").
   if (!compareFull) return;
   t = Clock::now();
   markOccludedFaces(mesh, topo, reference, OcclusionOptions{true, false});

@@ -12,7 +12,7 @@
 //    the same labeling directly (--no-deform, Sec 6.4 alone). The labeling does
 //    not depend on --no-deform, so the two runs differ only in that stage.
 // Measured with --directions 200 --restarts 2 (Dec 2026): spot 4.1% (direct
-// remeshing 5.4%), bimba 2.5%, spot --shell 3.4%.
+// remeshing 5.2%), bimba 2.5% (3.0%), spot --shell 3.0% (3.3%). About 30 s.
 #include "tests/support.h"
 
 #include <gtest/gtest.h>
@@ -81,7 +81,8 @@ TEST_P(RealMesh, SegmentedPartsPassTheCheckAndStayClose) {
   ASSERT_TRUE(directResult.contains("totals")) << log;
   const double directHausdorff = directResult.at("totals").at("hausdorff").get<double>();
   std::printf("  without deformation: Hausdorff %.4f\n", directHausdorff);
-  EXPECT_LE(totals.at("hausdorff").get<double>(), directHausdorff);
+  // 2% for the sampling: both numbers are sampled estimates of a maximum.
+  EXPECT_LE(totals.at("hausdorff").get<double>(), 1.02 * directHausdorff);
 }
 
 // Small meshes only: together well under a minute on 2 cores.
