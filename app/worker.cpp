@@ -1,7 +1,7 @@
 #include "app/worker.h"
 
 #include "core/errors.h"
-#include "ui/constraint_check.h"
+#include "core/constraint_check.h"
 
 #include <chrono>
 #include <cmath>

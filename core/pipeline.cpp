@@ -3,6 +3,7 @@
 #include "core/arap_deform.h"
 #include "core/build_volume.h"
 #include "core/check.h"
+#include "core/constraint_check.h"
 #include "core/directions.h"
 #include "core/height_field_remesh.h"
 #include "core/occlusion.h"
@@ -296,6 +297,18 @@ PipelineResult runPipeline(const PreparedMesh& mesh, const UserConstraints& cons
     r.directions = computeDirections(mesh, options, progress);
   }
   r.sets = computeCandidateSets(mesh, r.directions, options, progress, &r.times);
+  // Sec 5.3: check the user's constraints against the sets before searching,
+  // so an impossible painted region is named as such, not as leftover hard terms.
+  if (!constraints.empty()) {
+    const std::vector<ConstraintIssue> issues = checkConstraintFeasibility(mesh.topology, r.sets, constraints);
+    if (!issues.empty()) {
+      std::string message = "the painted constraints cannot be met: " + issues.front().message;
+      if (issues.size() > 1) message += " (and " + std::to_string(issues.size() - 1) + " more problems)";
+      std::vector<int> faces;
+      for (const ConstraintIssue& issue : issues) faces.insert(faces.end(), issue.faces.begin(), issue.faces.end());
+      throw InfeasibleError(message, faces);
+    }
+  }
   {
     const StageTimer timer(&r.times, "segmentation");
     SegmentOptions sopt;

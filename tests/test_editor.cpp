@@ -9,7 +9,7 @@
 #include "core/errors.h"
 #include "core/session.h"
 #include "ui/brush_tool.h"
-#include "ui/constraint_check.h"
+#include "core/constraint_check.h"
 #include "ui/panel.h"
 #include "tests/support.h"
 

@@ -188,3 +188,20 @@ TEST(Pipeline, GammaSweepTradesPartsForDeformation) {
     std::printf("gamma %.3f: %zu parts, ARAP residual %.4g\n", gamma, r.deformed.parts.size(), r.deformed.arapResidual);
   }
 }
+
+TEST(Pipeline, ImpossiblePaintedRegionIsNamedBeforeTheSearch) {
+  // Sec 5.3: a no-seam mask over a whole closed sphere asks for one part that
+  // would have to be a height field all round; parting says so up front.
+  const PreparedMesh prepared = prepareMesh(asLoaded(test::makeSphere(8, 16)));
+  UserConstraints c;
+  c.resize(prepared.unit.numFaces());
+  std::fill(c.noSeam.begin(), c.noSeam.end(), 1);
+  try {
+    runPipeline(prepared, c, fastOptions());
+    ADD_FAILURE() << "expected InfeasibleError";
+  } catch (const InfeasibleError& e) {
+    EXPECT_NE(std::string(e.what()).find("painted constraints cannot be met"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("no-seam region"), std::string::npos) << e.what();
+    EXPECT_EQ(e.faces().size(), prepared.unit.F.size());
+  }
+}

@@ -1,4 +1,4 @@
-#include "ui/constraint_check.h"
+#include "core/constraint_check.h"
 
 #include <algorithm>
 
