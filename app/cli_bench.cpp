@@ -128,7 +128,7 @@ int runBenchMrf(const BenchArgs& args) {
 
 int runBench(const BenchArgs& args) {
   try {
-    validateOptions(args.options);
+    validatePipelineOptions(args.options);
     CliProgress cli(true);
     const PipelineOptions& o = args.options;
     std::vector<Row> rows;

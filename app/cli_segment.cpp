@@ -13,10 +13,6 @@ namespace parting::app {
 
 namespace {
 
-void require(bool ok, const std::string& what) {
-  if (!ok) throw InputError("invalid parameter: " + what);
-}
-
 LoadedMesh defaultModel() {
   LoadedMesh loaded;
   loaded.mesh = makeDefaultModel();
@@ -42,23 +38,10 @@ void printSummary(const PipelineResult& result, const CheckReport& report, const
 
 }  // namespace
 
-void validateOptions(const PipelineOptions& o) {
-  require(std::isfinite(o.gamma) && o.gamma >= 0.0 && o.gamma <= 1.0, "--gamma must be in [0, 1] (unit-cube area)");
-  require(std::isfinite(o.lambda) && o.lambda >= 0.0 && o.lambda <= 1e9, "--lambda must be in [0, 1e9]");
-  require(o.directions >= 3 && o.directions <= 20000, "--directions must be in [3, 20000]");
-  require(o.restarts >= 1 && o.restarts <= 1000, "--restarts must be in [1, 1000]");
-  require(o.threads >= 0 && o.threads <= 256, "--threads must be in [0, 256]");
-  require(o.arapIterations >= 0 && o.arapIterations <= 1000, "--arap-iterations must be in [0, 1000]");
-  if (o.buildVolume)
-    for (int i = 0; i < 3; ++i)
-      require(std::isfinite((*o.buildVolume)[i]) && (*o.buildVolume)[i] > 0.0,
-              "--build-volume needs three positive sizes X,Y,Z");
-}
-
 int runSegment(const SegmentArgs& args) {
   CliProgress cli(args.quiet);
   try {
-    validateOptions(args.options);
+    validatePipelineOptions(args.options);
     checkOutputDirectoryReplaceable(args.outDir);
     LoadedMesh loaded = args.input.empty() ? defaultModel() : loadMesh(args.input);
     for (const std::string& w : loaded.warnings) cli.message("warning: " + w);

@@ -56,7 +56,5 @@ int runDefaultJob(const std::string& outDir, bool quiet);
 /// Writes the built-in default model as OBJ (so it can be checked or edited elsewhere).
 int runWriteDefaultModel(const std::string& path);
 
-/// Rejects absurd parameter values with a one-line message (InputError).
-void validateOptions(const PipelineOptions& options);
 
 }  // namespace parting::app

@@ -2,6 +2,7 @@
 #include "core/check.h"
 #include "core/pipeline.h"
 #include "core/projection.h"
+#include "core/session.h"
 
 #include <nlohmann/json.hpp>
 
@@ -85,19 +86,6 @@ double seamLength(const PreparedMesh& mesh, const std::vector<int>& facePart) {
   return length;
 }
 
-json parametersJson(const PipelineOptions& o) {
-  return {{"gamma", o.gamma},
-          {"lambda", o.lambda},
-          {"directions", o.directions},
-          {"refine_directions", o.refineDirections},
-          {"restarts", o.restarts},
-          {"seed", o.seed},
-          {"threads", o.threads},
-          {"shell", o.shell},
-          {"build_volume", o.buildVolume ? vec(*o.buildVolume) : json(nullptr)},
-          {"arap_iterations", o.arapIterations},
-          {"deform", o.deform}};
-}
 
 json totalsJson(const PreparedMesh& mesh, const PipelineResult& r, double hausdorff) {
   const DeformedResult& d = r.deformed;
@@ -173,7 +161,7 @@ void writeFiles(const fs::path& dir, const PreparedMesh& mesh, const PipelineRes
         {"bbox_min", vec(box[0])},
         {"bbox_max", vec(box[1])},
         {"warnings", mesh.loaded.warnings}}},
-      {"parameters", parametersJson(r.options)},
+      {"parameters", optionsToJson(r.options)},
       {"parts", parts},
       {"totals", totalsJson(mesh, r, hausdorff)},
       {"timings", timings},

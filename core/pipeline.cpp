@@ -10,6 +10,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <limits>
 #include <sstream>
 
@@ -60,6 +61,22 @@ std::vector<uint8_t> frozenFaces(const MeshTopology& topo, const std::vector<int
 }
 
 }  // namespace
+
+void validatePipelineOptions(const PipelineOptions& o) {
+  const auto require = [](bool ok, const char* what) {
+    if (!ok) throw InputError(std::string("invalid parameter: ") + what);
+  };
+  require(std::isfinite(o.gamma) && o.gamma >= 0.0 && o.gamma <= 1.0, "--gamma must be in [0, 1] (unit-cube area)");
+  require(std::isfinite(o.lambda) && o.lambda >= 0.0 && o.lambda <= 1e9, "--lambda must be in [0, 1e9]");
+  require(o.directions >= 3 && o.directions <= 20000, "--directions must be in [3, 20000]");
+  require(o.restarts >= 1 && o.restarts <= 1000, "--restarts must be in [1, 1000]");
+  require(o.threads >= 0 && o.threads <= 256, "--threads must be in [0, 256]");
+  require(o.arapIterations >= 0 && o.arapIterations <= 1000, "--arap-iterations must be in [0, 1000]");
+  if (o.buildVolume)
+    for (int i = 0; i < 3; ++i)
+      require(std::isfinite((*o.buildVolume)[i]) && (*o.buildVolume)[i] > 0.0,
+              "--build-volume needs three positive sizes X,Y,Z");
+}
 
 PreparedMesh prepareMesh(LoadedMesh loaded) {
   PreparedMesh p;

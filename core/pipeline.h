@@ -39,6 +39,11 @@ struct PipelineOptions {
 };
 
 /// The input in the unit cube (Sec 8.1) with everything later stages share.
+/// Throws InputError("invalid parameter: --name must be ...") for an absurd
+/// value (NaN, negative gamma, zero directions, ...). The CLI, the editor and
+/// session files share these limits.
+void validatePipelineOptions(const PipelineOptions& options);
+
 struct PreparedMesh {
   LoadedMesh loaded;            ///< as read, input coordinates
   UnitTransform toUnit;         ///< input -> unit cube

@@ -64,8 +64,10 @@ PipelineOptions optionsFromJson(const nlohmann::json& j, const std::string& sour
   if (j.contains("build_volume") && !j["build_volume"].is_null()) {
     o.buildVolume = readVec3(j["build_volume"], source, "options.build_volume");
   }
-  if (!(o.gamma >= 0) || !(o.lambda >= 0) || o.directions < 1 || o.restarts < 1 || o.arapIterations < 0) {
-    throw InputError(source, "session options out of range (gamma, lambda >= 0; directions, restarts >= 1)");
+  try {
+    validatePipelineOptions(o);
+  } catch (const InputError& e) {
+    throw InputError(source, std::string("session options: ") + e.what());
   }
   return o;
 }

@@ -97,7 +97,7 @@ TEST(Session, MalformedContentIsAnInputErrorNamingTheFile) {
   expectError(j, "gamma");
   j = good;
   j["options"]["directions"] = 0;
-  expectError(j, "out of range");
+  expectError(j, "--directions must be in");
   j = good;
   j["label_directions"][0] = {1, 2};
   expectError(j, "three numbers");
