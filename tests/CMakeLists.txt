@@ -9,7 +9,8 @@ target_link_libraries(parting_test_support PUBLIC parting_core GTest::gtest)
 target_compile_definitions(parting_test_support PUBLIC
   PARTING_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   PARTING_BINARY_DIR="${PROJECT_BINARY_DIR}"
-  PARTING_EXECUTABLE="$<TARGET_FILE:parting>")
+  PARTING_EXECUTABLE="$<TARGET_FILE:parting>"
+  $<$<BOOL:${PARTING_SANITIZE}>:PARTING_SANITIZED>)
 
 function(parting_add_test_dir pattern label)
   file(GLOB test_sources CONFIGURE_DEPENDS ${pattern})
@@ -22,10 +23,19 @@ function(parting_add_test_dir pattern label)
     add_executable(${name} ${src})
     target_link_libraries(${name} PRIVATE parting_test_support GTest::gtest_main)
     add_dependencies(${name} parting)
+    # Under the sanitizers, Mesa (OSMesa, the GLX/DRI drivers it dlopens) leaks
+    # a few hundred bytes per context at exit, reported from modules that are
+    # already unloaded and so cannot be suppressed by name: leak checking is off
+    # for the GL tests only; address and undefined-behaviour checks stay on.
+    set(env "")
+    if(PARTING_SANITIZE AND name MATCHES "^test_(render|editor|screenshot)")
+      set(env "ASAN_OPTIONS=detect_leaks=0")
+    endif()
     if(label)
-      gtest_discover_tests(${name} TEST_PREFIX "${name}." DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${label} TIMEOUT 1800)
+      gtest_discover_tests(${name} TEST_PREFIX "${name}." DISCOVERY_TIMEOUT 60
+                           PROPERTIES LABELS ${label} TIMEOUT 1800 ENVIRONMENT "${env}")
     else()
-      gtest_discover_tests(${name} TEST_PREFIX "${name}." DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+      gtest_discover_tests(${name} TEST_PREFIX "${name}." DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 ENVIRONMENT "${env}")
     endif()
   endforeach()
 endfunction()

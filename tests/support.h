@@ -30,6 +30,14 @@ TriMesh makeHemisphere(int rings = 8, int segments = 32, double r = 1.0);
 TriMesh makeSpiralRamp(double turns = 1.5, int steps = 96, int across = 4);
 /// Axis-aligned box [0,sx]x[0,sy]x[0,sz], two triangles per side (closed).
 TriMesh makeBox(double sx, double sy, double sz, int subdivisions = 1);
+/// Responsiveness bounds (worker stop, UI frame time) are requirements of the
+/// optimized build; under -fsanitize=address,undefined everything runs several
+/// times slower, so they are scaled by this factor there.
+#ifdef PARTING_SANITIZED
+constexpr double kSanitizerSlowdown = 10.0;
+#else
+constexpr double kSanitizerSlowdown = 1.0;
+#endif
 /// The built-in default model (core/default_model.h), coarser for fast tests.
 TriMesh makeDefaultModelForTests();
 /// Writes `mesh` as OBJ to `path` (test fixtures).

@@ -211,7 +211,7 @@ TEST(Worker, StrokeAcrossASeamIsHonouredIncrementally) {
   while (!worker.idle()) std::this_thread::sleep_for(std::chrono::milliseconds(1));
   const double stopSeconds = std::chrono::duration<double>(Clock::now() - t0).count();
   std::printf("worker stopped in %.1f ms\n", stopSeconds * 1e3);
-  EXPECT_LT(stopSeconds, 0.1) << "the UI must be able to stop the worker within 100 ms";
+  EXPECT_LT(stopSeconds, 0.1 * test::kSanitizerSlowdown) << "the UI must be able to stop the worker within 100 ms";
 }
 
 // ---- the real editor under Xvfb --------------------------------------------
@@ -282,12 +282,12 @@ TEST(EditorXvfb, ScriptedStrokeAcrossASeam) {
   // llvmpipe's rasterization) are asserted only when the machine is not
   // oversubscribed: with a load average of several jobs per core, any
   // thread's wall time stretches no matter what it does.
-  EXPECT_LT(frames["cpu_p99_ms"].get<double>(), 50.0);
+  EXPECT_LT(frames["cpu_p99_ms"].get<double>(), 50.0 * test::kSanitizerSlowdown);
   double load = 0.0;
   std::ifstream("/proc/loadavg") >> load;
   const double cores = std::max(1u, std::thread::hardware_concurrency());
   if (load <= 2.0 * cores) {
-    EXPECT_LT(frames["ui_p99_ms"].get<double>(), 50.0) << "the UI thread must stay responsive while the worker runs";
+    EXPECT_LT(frames["ui_p99_ms"].get<double>(), 50.0 * test::kSanitizerSlowdown) << "the UI thread must stay responsive while the worker runs";
   } else {
     std::printf("load average %.1f on %.0f cores: wall-time bound not asserted\n", load, cores);
   }
