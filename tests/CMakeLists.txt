@@ -5,7 +5,7 @@ find_package(GTest REQUIRED)
 include(GoogleTest)
 
 add_library(parting_test_support STATIC support.cpp)
-target_link_libraries(parting_test_support PUBLIC parting_core GTest::gtest)
+target_link_libraries(parting_test_support PUBLIC parting_core parting_bench GTest::gtest)
 target_compile_definitions(parting_test_support PUBLIC
   PARTING_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   PARTING_BINARY_DIR="${PROJECT_BINARY_DIR}"

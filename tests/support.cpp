@@ -1,5 +1,7 @@
 #include "tests/support.h"
 
+#include <algorithm>
+
 #include "core/default_model.h"
 
 #include <Eigen/Geometry>
@@ -160,6 +162,32 @@ void writeMeshFile(const std::string& path, const TriMesh& mesh) {
   out.precision(17);
   for (const Vec3& p : mesh.V) out << "v " << p.x() << ' ' << p.y() << ' ' << p.z() << '\n';
   for (const Face& f : mesh.F) out << "f " << f[0] + 1 << ' ' << f[1] + 1 << ' ' << f[2] + 1 << '\n';
+}
+
+std::vector<int> patchLabeling(const TriMesh& m, const MeshTopology& topo, int count, std::vector<Vec3>* dirs) {
+  const int nf = m.numFaces();
+  std::vector<Vec3> c(nf);
+  for (int f = 0; f < nf; ++f) c[f] = (m.V[m.F[f][0]] + m.V[m.F[f][1]] + m.V[m.F[f][2]]) / 3.0;
+  std::vector<int> seeds{0};
+  std::vector<double> dist(nf, 1e300);
+  while (static_cast<int>(seeds.size()) < count) {
+    int best = 0;
+    for (int f = 0; f < nf; ++f) {
+      dist[f] = std::min(dist[f], (c[f] - c[seeds.back()]).squaredNorm());
+      if (dist[f] > dist[best]) best = f;
+    }
+    seeds.push_back(best);
+  }
+  std::vector<int> part(nf, -1), queue;
+  for (int k = 0; k < count; ++k) part[seeds[k]] = k, queue.push_back(seeds[k]);
+  for (size_t i = 0; i < queue.size(); ++i)
+    for (const int g : topo.faceNeighbors[queue[i]])
+      if (g >= 0 && part[g] < 0) part[g] = part[queue[i]], queue.push_back(g);
+  for (int& p : part) p = std::max(p, 0);
+  dirs->assign(count, Vec3::Zero());
+  for (int f = 0; f < nf; ++f) (*dirs)[part[f]] += faceAreaVector(m, f);
+  for (Vec3& d : *dirs) d.normalize();
+  return part;
 }
 
 }  // namespace parting::test

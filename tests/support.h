@@ -3,6 +3,7 @@
 #pragma once
 
 #include "core/mesh.h"
+#include "core/mesh_topology.h"
 
 #include <optional>
 #include <string>
@@ -40,6 +41,11 @@ constexpr double kSanitizerSlowdown = 1.0;
 #endif
 /// The built-in default model (core/default_model.h), coarser for fast tests.
 TriMesh makeDefaultModelForTests();
+/// Compact patches for tests that need a plausible many-part labeling:
+/// farthest-point seeds on face centroids grown by BFS over the face graph,
+/// each patch's direction its area-weighted mean normal. Faces no seed reaches
+/// (other components) join patch 0. Returns the patch per face.
+std::vector<int> patchLabeling(const TriMesh& m, const MeshTopology& topo, int count, std::vector<Vec3>* dirs);
 /// Writes `mesh` as OBJ to `path` (test fixtures).
 void writeMeshFile(const std::string& path, const TriMesh& mesh);
 

@@ -8,7 +8,7 @@
 #include "tests/support.h"
 
 // The reference is not part of parting_core; compile it into this test.
-#include "bench/reference_alpha_expansion.cpp"
+#include "bench/reference_alpha_expansion.cpp"  // uses its internal expansionMove
 
 #include <gtest/gtest.h>
 

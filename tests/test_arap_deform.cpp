@@ -6,7 +6,7 @@
 
 // The benchmark's reference (serial, SVD rotations) has no library target of
 // its own; compiling it into this test keeps it checked against deformParts.
-#include "bench/reference_arap.cpp"
+#include "bench/reference_arap.h"
 
 #include <Eigen/Geometry>
 #include <Eigen/SVD>

@@ -242,36 +242,6 @@ TEST(HeightFieldRemesh, RejectsInconsistentInput) {
 
 namespace {
 
-// Compact patches: farthest-point seeds on face centroids, grown by BFS over
-// the face graph; each patch's direction is its mean normal. Small patches of
-// a smooth scan are height fields up to local bumps, and their boundaries
-// mostly project simply.
-std::vector<int> patchLabeling(const TriMesh& m, const MeshTopology& topo, int count, std::vector<Vec3>* dirs) {
-  const int nf = m.numFaces();
-  std::vector<Vec3> c(nf);
-  for (int f = 0; f < nf; ++f) c[f] = (m.V[m.F[f][0]] + m.V[m.F[f][1]] + m.V[m.F[f][2]]) / 3.0;
-  std::vector<int> seeds{0};
-  std::vector<double> dist(nf, 1e300);
-  while (static_cast<int>(seeds.size()) < count) {
-    int best = 0;
-    for (int f = 0; f < nf; ++f) {
-      dist[f] = std::min(dist[f], (c[f] - c[seeds.back()]).squaredNorm());
-      if (dist[f] > dist[best]) best = f;
-    }
-    seeds.push_back(best);
-  }
-  std::vector<int> part(nf, -1);
-  std::vector<int> queue;
-  for (int k = 0; k < count; ++k) part[seeds[k]] = k, queue.push_back(seeds[k]);
-  for (size_t i = 0; i < queue.size(); ++i)
-    for (const int g : topo.faceNeighbors[queue[i]])
-      if (g >= 0 && part[g] < 0) part[g] = part[queue[i]], queue.push_back(g);
-  dirs->assign(count, Vec3::Zero());
-  for (int f = 0; f < nf; ++f) (*dirs)[part[f]] += faceAreaVector(m, f);
-  for (Vec3& d : *dirs) d.normalize();
-  return part;
-}
-
 // The crude split: +z where n.z >= 0, else -z, smoothed by three majority
 // rounds (which leaves violating faces along the seams), one part per
 // connected component.
@@ -338,7 +308,7 @@ TEST_P(RemeshRealMesh, PartsWithoutFailuresAreHeightFields) {
   const MeshTopology topo = buildTopology(m);
   std::vector<Vec3> dirs;
   const std::vector<int> facePart =
-      GetParam().patches > 0 ? patchLabeling(m, topo, GetParam().patches, &dirs) : signSplitLabeling(m, topo, &dirs);
+      GetParam().patches > 0 ? test::patchLabeling(m, topo, GetParam().patches, &dirs) : signSplitLabeling(m, topo, &dirs);
   const int parts = static_cast<int>(dirs.size());
 
   const ArapResult arap = deformParts(m, topo, facePart, dirs, {});

@@ -15,27 +15,10 @@
 #include <fstream>
 #include <string>
 
+#include "bench/subdivide.h"
+
 namespace parting {
 namespace {
-
-// 1-to-4 midpoint subdivision (one new vertex per edge).
-TriMesh subdivide(const TriMesh& m) {
-  const MeshTopology topo = buildTopology(m);
-  TriMesh out;
-  out.V = m.V;
-  for (const auto& e : topo.edgeVertices) out.V.push_back(0.5 * (m.V[e[0]] + m.V[e[1]]));
-  const int nv = m.numVertices();
-  for (int f = 0; f < m.numFaces(); ++f) {
-    const auto& t = m.F[f];
-    const auto& e = topo.faceEdges[f];  // edge k runs t[k] -> t[k+1]
-    const int m0 = nv + e[0], m1 = nv + e[1], m2 = nv + e[2];
-    out.F.push_back({t[0], m0, m2});
-    out.F.push_back({m0, t[1], m1});
-    out.F.push_back({m2, m1, t[2]});
-    out.F.push_back({m0, m1, m2});
-  }
-  return out;
-}
 
 long peakRssKb() {
   std::ifstream status("/proc/self/status");
@@ -94,7 +77,7 @@ TEST(FaceSetsSlow, SkullSubdivided400k) {
   const auto path = test::sharedMesh("skull.ply");
   if (!path) GTEST_SKIP() << "skull.ply not found";
   const TriMesh coarse = unitMesh(*path);
-  const TriMesh mesh = subdivide(coarse);
+  const TriMesh mesh = bench::subdivideMidpoint(coarse);
   ASSERT_EQ(mesh.numFaces(), 4 * coarse.numFaces());
   measure("skull x4", mesh);
 }

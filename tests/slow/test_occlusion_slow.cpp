@@ -3,6 +3,8 @@
 // shortcut against the full test on every set of igea.
 #include "core/occlusion.h"
 
+#include "bench/subdivide.h"
+
 #include "core/directions.h"
 #include "core/face_sets.h"
 #include "core/mesh_io.h"
@@ -23,27 +25,6 @@ using Clock = std::chrono::steady_clock;
 double secondsSince(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 /// Process CPU time (all threads): the machine is shared, wall time is noisy.
 double cpuSeconds() { return double(std::clock()) / CLOCKS_PER_SEC; }
-
-/// 1-to-4 midpoint subdivision (flat): same shape, four times the faces.
-TriMesh subdivide(const TriMesh& m) {
-  TriMesh out;
-  out.V = m.V;
-  std::map<std::pair<int, int>, int> mid;
-  auto midpoint = [&](int a, int b) {
-    const auto key = std::minmax(a, b);
-    auto [it, fresh] = mid.try_emplace({key.first, key.second}, out.numVertices());
-    if (fresh) out.V.push_back((m.V[a] + m.V[b]) / 2);
-    return it->second;
-  };
-  for (const Face& f : m.F) {
-    const int ab = midpoint(f[0], f[1]), bc = midpoint(f[1], f[2]), ca = midpoint(f[2], f[0]);
-    out.F.push_back({f[0], ab, ca});
-    out.F.push_back({ab, f[1], bc});
-    out.F.push_back({ca, bc, f[2]});
-    out.F.push_back({ab, bc, ca});
-  }
-  return out;
-}
 
 void timeMesh(const TriMesh& raw, const std::string& name, int directions, bool compareFull) {
   tbb::global_control two(tbb::global_control::max_allowed_parallelism, 2);
@@ -89,7 +70,7 @@ TEST(OcclusionSlow, IgeaShortcutEqualsFullTest) {
 TEST(OcclusionSlow, Subdivided400kFaces600Directions) {
   const auto path = test::sharedMesh("scorpion.ply");
   if (!path) GTEST_SKIP() << "scorpion.ply not found";
-  timeMesh(subdivide(loadMesh(*path).mesh), "scorpion x4", 600, false);
+  timeMesh(bench::subdivideMidpoint(loadMesh(*path).mesh), "scorpion x4", 600, false);
 }
 
 }  // namespace
