@@ -47,6 +47,10 @@ void addPipelineOptions(CLI::App* cmd, PipelineOptions& o, std::string& buildVol
   cmd->add_option("--build-volume", buildVolume, "cuboid X,Y,Z in model units (C4)");
   cmd->add_option("--arap-iterations", o.arapIterations, "ARAP iterations (Sec 6)")->capture_default_str();
   cmd->add_flag("--no-deform", noDeform, "skip ARAP; remesh violations directly (Sec 6.4)");
+  cmd->add_option("--max-deviation", o.maxPartDeviation,
+                  "a part farther than this from its input (fraction of the bbox diagonal) is repaired")
+      ->capture_default_str();
+  cmd->add_option("--repair-rounds", o.repairRounds, "rounds of that repair, 0 = none")->capture_default_str();
   cmd->add_flag("--no-refine", [&o](int64_t) { o.refineDirections = false; }, "no adaptive direction refinement");
 }
 

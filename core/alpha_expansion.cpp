@@ -264,12 +264,18 @@ struct AlphaExpansionSolver::Impl {
   /// Gives every face with pending[f] the first label in `order` that contains
   /// it and is allowed for it under `masks`.
   void assignFirstAllowed(std::vector<int>& out, std::vector<char>& pending, int remaining,
-                          const std::vector<uint8_t>& masks) const {
-    for (int k = 0; k < numLabels() && remaining > 0; ++k) {
-      const ModelLabel& L = model->labels[order[k]];
-      for (int i = 0; i < L.size && remaining > 0; ++i) {
-        const int f = L.faces[i];
-        if (pending[f] && LabelingModel::entryAllowed(L.flags[i], masks[f])) {
+                          const std::vector<uint8_t>& masks, bool preferSeamFree = true) const {
+    // With preferSeamFree, a first pass takes only entries that may lie on a
+    // seam (no Eq. 7 flag): a labeling whose every face is seam-free under its
+    // label has no flipped/occluded hard term at all, and since expansions
+    // never raise the energy none can appear later.
+    for (const bool seamFreeOnly : {preferSeamFree, false}) {
+      for (int k = 0; k < numLabels() && remaining > 0; ++k) {
+        const ModelLabel& L = model->labels[order[k]];
+        for (int i = 0; i < L.size && remaining > 0; ++i) {
+          const int f = L.faces[i];
+          if (!pending[f] || !LabelingModel::entryAllowed(L.flags[i], masks[f])) continue;
+          if (seamFreeOnly && LabelingModel::entryNoSeam(L.flags[i], masks[f])) continue;
           out[f] = order[k];
           pending[f] = 0;
           --remaining;
@@ -315,11 +321,12 @@ struct AlphaExpansionSolver::Impl {
     if (remaining > 0) assignFirstAllowed(out, pending, remaining, masks);
   }
 
-  void initialize(uint64_t seed) {
+  void initialize(uint64_t seed, StartLabeling start) {
     order = randomPermutation(numLabels(), seed);
     std::vector<int> next(model->numFaces, -1);
     std::vector<char> pending(model->numFaces, 1);
-    if (model->numFaces > 0) assignFirstAllowed(next, pending, model->numFaces, mask);
+    if (model->numFaces > 0)
+      assignFirstAllowed(next, pending, model->numFaces, mask, start == StartLabeling::kSeamFreeFirst);
     labels = std::move(next);
     finishLabeling();
   }
@@ -649,7 +656,7 @@ struct AlphaExpansionSolver::Impl {
   }
 
   ExpansionStep step() {
-    if (!initialized) initialize(1);
+    if (!initialized) initialize(1, StartLabeling::kSeamFreeFirst);
     ExpansionStep r;
     const int nl = numLabels();
     if (nl == 0) {
@@ -683,7 +690,7 @@ struct AlphaExpansionSolver::Impl {
   }
 
   void run(const Progress& progress) {
-    if (!initialized) initialize(1);
+    if (!initialized) initialize(1, StartLabeling::kSeamFreeFirst);
     const int nl = std::max(1, numLabels());
     int cycles = 0, sinceReport = 0;
     for (;;) {
@@ -725,7 +732,7 @@ std::shared_ptr<const LabelingModel> AlphaExpansionSolver::prepare(const MrfProb
   return LabelingModel::fromMrf(problem, true);
 }
 
-void AlphaExpansionSolver::initializeRandom(uint64_t seed) { impl_->initialize(seed); }
+void AlphaExpansionSolver::initializeRandom(uint64_t seed, StartLabeling start) { impl_->initialize(seed, start); }
 
 void AlphaExpansionSolver::setLabeling(const std::vector<int>& labels, uint64_t seed) {
   Impl& s = *impl_;
@@ -802,7 +809,8 @@ SegmentResult segment(const std::shared_ptr<const AlphaExpansionSolver::Model>& 
     for (int r; (r = next++) < restarts;) {
       try {
         AlphaExpansionSolver solver(model, options.expansion);
-        solver.initializeRandom(splitmix64(options.seed + splitmix64(static_cast<uint64_t>(r) + 1)));
+        const StartLabeling start = r % 2 == 0 ? StartLabeling::kSeamFreeFirst : StartLabeling::kFirstInOrder;
+        solver.initializeRandom(splitmix64(options.seed + splitmix64(static_cast<uint64_t>(r) + 1)), start);
         solver.run(runProgress);
         results[r] = {solver.labels(), solver.energy(), r, solver.stats()};
       } catch (...) {

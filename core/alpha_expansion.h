@@ -49,6 +49,17 @@ struct Energy {
   bool operator<(const Energy& o) const { return hard != o.hard ? hard < o.hard : finite() < o.finite(); }
 };
 
+/// How initializeRandom picks each face's first label from the label order.
+/// Expansions never raise the energy, so where they start decides which hard
+/// terms can ever go away: measured at 200 directions, starting from the first
+/// label in order leaves 11 to 67 hard terms on fertility, scorpion, skull and
+/// vaselion, where the seam-free start has none; on spot and nefertiti the
+/// first-in-order start reaches one label fewer. `segment()` alternates.
+enum class StartLabeling {
+  kSeamFreeFirst,  ///< the first label under which the face may lie on a seam (no Eq. 7 flag), else the first allowed
+  kFirstInOrder,   ///< the first allowed label, flagged or not: fewer, larger initial regions
+};
+
 struct AlphaExpansionOptions {
   int maxCycles = 50;          ///< upper bound on full passes over the labels
   bool skipHopeless = true;    ///< skip expansions whose gain bound cannot beat zero
@@ -114,12 +125,13 @@ class AlphaExpansionSolver {
   AlphaExpansionSolver& operator=(const AlphaExpansionSolver&) = delete;
 
   /// Random label order from `seed`; initial labeling: every face takes the first
-  /// label in that order that contains it and is allowed for it. Unlike the
-  /// paper's per-face random assignment (Sec 5.2) this starts from a few large
-  /// coherent regions with few seams, so the first passes are not spent undoing
-  /// noise; the label order, which the paper finds decisive, stays random.
-  /// Throws InputError naming the face if a face has no allowed label at all.
-  void initializeRandom(uint64_t seed);
+  /// label in that order that contains it and is allowed for it (see
+  /// StartLabeling). Unlike the paper's per-face random assignment (Sec 5.2)
+  /// this starts from a few large coherent regions with few seams, so the first
+  /// passes are not spent undoing noise; the label order, which the paper finds
+  /// decisive, stays random. Throws InputError naming the face if a face has no
+  /// allowed label at all.
+  void initializeRandom(uint64_t seed, StartLabeling start = StartLabeling::kSeamFreeFirst);
   /// Starts from the given labeling (labels must contain their faces) and a label order from `seed`.
   void setLabeling(const std::vector<int>& labels, uint64_t seed);
   /// One expansion on the next label of the current order.
@@ -153,7 +165,8 @@ Energy evaluateEnergy(const SegmentationProblem& problem, const std::vector<int>
 
 struct SegmentOptions {
   AlphaExpansionOptions expansion;
-  int restarts = 1;      ///< independent runs with random label orders; the lowest energy wins (Sec 5.2)
+  int restarts = 1;      ///< independent runs with random label orders; the lowest energy wins (Sec 5.2).
+                         ///< Restart r starts kSeamFreeFirst for even r, kFirstInOrder for odd r
   uint64_t seed = 1;     ///< restart r uses its own stream derived from (seed, r)
   int threads = 0;       ///< restarts run in parallel; 0 = all cores
 };

@@ -92,6 +92,7 @@ class PartRemesher {
   const std::vector<Region>& regions() const { return regions_; }
   /// Failure lines for the regions that are not ok.
   std::vector<std::string> failureLines() const;
+  int part() const { return part_; }
 
  private:
   bool remeshable(int f) const;
@@ -715,6 +716,7 @@ RemeshResult remeshHeightField(const TriMesh& deformed, const MeshTopology& topo
   for (const auto& part : used) {
     const std::vector<std::string> lines = part->failureLines();
     result.failures.insert(result.failures.end(), lines.begin(), lines.end());
+    if (!lines.empty()) result.failedParts.push_back(part->part());
     for (const Region& r : part->regions())
       if (r.ok) {
         ++result.remeshedRegions;

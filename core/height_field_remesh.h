@@ -50,6 +50,7 @@ struct RemeshResult {
   int remeshedRegions = 0;        ///< regions replaced by a triangulation
   int violatingFaces = 0;         ///< output faces with d.n <= 0 that are not vertical (0 unless failures)
   std::vector<std::string> failures;  ///< one line per region that could not be fixed: part, where, why
+  std::vector<int> failedParts;       ///< ascending ids of the parts with at least one such region
 };
 
 /// Remeshes every part of `deformed` (the unit-cube mesh after deformParts;

@@ -9,6 +9,7 @@
 #include <Eigen/Eigenvalues>
 
 #include <cstdio>
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <set>
@@ -109,6 +110,8 @@ json totalsJson(const PreparedMesh& mesh, const PipelineResult& r, double hausdo
           {"faces_violating_c1_before_deformation", d.violatingBefore},
           {"faces_violating_c1_after_deformation", d.violatingAfterArap},
           {"faces_remeshed", d.remeshedFaces},
+          {"repair_rounds", r.repairRounds},
+          {"repaired_set_entries", r.repairedEntries},
           {"mean_displacement", diag > 0 ? meanDisp / diag : 0.0},
           {"max_displacement", diag > 0 ? maxDisp / diag : 0.0},
           {"hausdorff", hausdorff},
@@ -133,6 +136,8 @@ void writeFiles(const fs::path& dir, const PreparedMesh& mesh, const PipelineRes
                      {"input_faces", d.parts[id].faces.size()},
                      {"area", area},
                      {"extent", frame["extent"]},
+                     {"hausdorff", id < static_cast<int>(d.partDeviation.size()) ? d.partDeviation[id] : -1.0},
+                     {"remeshing_failed", std::binary_search(d.failedParts.begin(), d.failedParts.end(), id)},
                      {"frame", frame},
                      {"file", partName(id, "obj")},
                      {"stl", partName(id, "stl")}});
@@ -146,7 +151,8 @@ void writeFiles(const fs::path& dir, const PreparedMesh& mesh, const PipelineRes
   const double hausdorff = hausdorffDistance(d.deformed, mesh.loaded.mesh, 100000) /
                            std::max(1e-300, boundingBoxDiagonal(mesh.loaded.mesh));
   json timings = json::object();
-  for (const auto& [name, seconds] : r.times.stages) timings[name] = seconds;
+  for (const auto& [name, seconds] : r.times.stages)  // stages that ran more than once (repair) add up
+    timings[name] = (timings.contains(name) ? timings[name].get<double>() : 0.0) + seconds;
   const auto box = boundingBox(mesh.loaded.mesh);
   const json result = {
       {"format", "parting-result"},

@@ -14,6 +14,8 @@
 #include <limits>
 #include <sstream>
 
+#include <tbb/parallel_for.h>
+
 namespace parting {
 
 namespace {
@@ -60,6 +62,112 @@ std::vector<uint8_t> frozenFaces(const MeshTopology& topo, const std::vector<int
   return frozen;
 }
 
+// The faces of each part of a mesh with a per-face part, as separate meshes.
+std::vector<TriMesh> splitByPart(const TriMesh& m, const std::vector<int>& facePart, int numParts) {
+  std::vector<TriMesh> parts(numParts);
+  std::vector<int> index(m.V.size(), -1), owner(m.V.size(), -1);
+  for (int f = 0; f < m.numFaces(); ++f) {
+    TriMesh& part = parts[facePart[f]];
+    Face t;
+    for (int k = 0; k < 3; ++k) {
+      const int v = m.F[f][k];
+      if (owner[v] != facePart[f]) owner[v] = facePart[f], index[v] = part.numVertices(), part.V.push_back(m.V[v]);
+      t[k] = index[v];
+    }
+    part.F.push_back(t);
+  }
+  return parts;
+}
+
+// Parts that failed to become height fields, or did so only far from their input.
+std::vector<int> partsToRepair(const DeformedResult& d, double maxDeviation) {
+  std::vector<int> bad = d.failedParts;
+  for (size_t p = 0; p < d.partDeviation.size(); ++p)
+    if (d.partDeviation[p] > maxDeviation) bad.push_back(static_cast<int>(p));
+  std::sort(bad.begin(), bad.end());
+  bad.erase(std::unique(bad.begin(), bad.end()), bad.end());
+  return bad;
+}
+
+// Takes the flipped faces of the given parts (the gamma-relaxation's absorbed
+// faces, Sec 4.1, that the deformation could not fix) out of every set whose
+// direction is within 60 degrees of their part's: neighbouring directions
+// absorb the same fold, and taking the faces out of the part's own set only
+// moves the fold to the next label (spot, 200 directions: 3.5% after 3 rounds,
+// 3.05% after 10; with 60 degrees 1.27% after 3, 10 parts instead of 6; out
+// of every set, bimba went from 8 parts to 24). A face keeps its last entry.
+// Occlusion flags stay as they are: fewer faces can only occlude less, so they
+// remain conservative (Eq. 7). Returns the number of entries taken out.
+int64_t removeFlippedEntries(std::vector<CandidateSet>& sets, const DeformedResult& d,
+                             const std::vector<int>& badParts, const std::vector<double>& areas) {
+  constexpr double kCosNeighbourhood = 0.5;  // cos 60 degrees
+  const int nf = static_cast<int>(d.facePart.size());
+  std::vector<char> take(nf, 0);
+  for (const int p : badParts) {
+    const CandidateSet& own = sets[d.parts[p].label];
+    for (size_t i = 0; i < own.faces.size(); ++i)
+      if ((own.flags[i] & kFlipped) && d.facePart[own.faces[i]] == p) take[own.faces[i]] = 1;
+  }
+  std::vector<int> membership(nf, 0);
+  for (const CandidateSet& s : sets)
+    for (const int f : s.faces) ++membership[f];
+  int64_t removed = 0;
+  for (CandidateSet& s : sets) {
+    CandidateSet kept;
+    kept.direction = s.direction;
+    for (size_t i = 0; i < s.faces.size(); ++i) {
+      const int f = s.faces[i];
+      const bool out = take[f] && (s.flags[i] & kFlipped) && membership[f] > 1 &&
+                       d.parts[d.facePart[f]].direction.dot(s.direction) >= kCosNeighbourhood;
+      if (out) {
+        --membership[f];
+        ++removed;
+        continue;
+      }
+      kept.faces.push_back(f);
+      kept.flags.push_back(s.flags[i]);
+      kept.area += areas[f];
+    }
+    if (kept.faces.size() != s.faces.size()) s = std::move(kept);
+  }
+  return removed;
+}
+
+// Labels for `sets` close to `labels`: a face whose entry was removed takes a
+// neighbour's label that contains it, seam-free there if possible, else the
+// first set that contains it without a flag, else any.
+std::vector<int> relabelRemoved(const MeshTopology& topo, const std::vector<CandidateSet>& sets,
+                                std::vector<int> labels) {
+  const auto entry = [&](int l, int f) -> int {
+    const std::vector<int>& faces = sets[l].faces;
+    const auto it = std::lower_bound(faces.begin(), faces.end(), f);
+    return it != faces.end() && *it == f ? static_cast<int>(it - faces.begin()) : -1;
+  };
+  std::vector<int> pending;
+  for (size_t f = 0; f < labels.size(); ++f)
+    if (entry(labels[f], static_cast<int>(f)) < 0) pending.push_back(static_cast<int>(f));
+  if (pending.empty()) return labels;
+  std::vector<std::vector<std::pair<int, uint8_t>>> options(labels.size());  // only for pending faces
+  for (size_t l = 0; l < sets.size(); ++l)
+    for (size_t i = 0; i < sets[l].faces.size(); ++i)
+      if (entry(labels[sets[l].faces[i]], sets[l].faces[i]) < 0)
+        options[sets[l].faces[i]].emplace_back(static_cast<int>(l), sets[l].flags[i]);
+  for (const int f : pending) {
+    int best = -1, bestScore = -1;
+    for (const auto& [l, flag] : options[f]) {
+      bool neighbour = false;
+      for (const int e : topo.faceEdges[f]) {
+        const int g = topo.otherFace(e, f);
+        neighbour = neighbour || (g >= 0 && labels[g] == l);
+      }
+      const int score = 2 * (flag == 0) + neighbour;
+      if (score > bestScore) best = l, bestScore = score;
+    }
+    labels[f] = best;  // every removed entry left the face in another set
+  }
+  return labels;
+}
+
 }  // namespace
 
 void validatePipelineOptions(const PipelineOptions& o) {
@@ -72,6 +180,9 @@ void validatePipelineOptions(const PipelineOptions& o) {
   require(o.restarts >= 1 && o.restarts <= 1000, "--restarts must be in [1, 1000]");
   require(o.threads >= 0 && o.threads <= 256, "--threads must be in [0, 256]");
   require(o.arapIterations >= 0 && o.arapIterations <= 1000, "--arap-iterations must be in [0, 1000]");
+  require(std::isfinite(o.maxPartDeviation) && o.maxPartDeviation > 0.0,
+          "--max-deviation must be a positive fraction of the bounding-box diagonal");
+  require(o.repairRounds >= 0 && o.repairRounds <= 100, "--repair-rounds must be in [0, 100]");
   if (o.buildVolume)
     for (int i = 0; i < 3; ++i)
       require(std::isfinite((*o.buildVolume)[i]) && (*o.buildVolume)[i] > 0.0,
@@ -205,21 +316,8 @@ DeformedResult deformAndRemesh(const PreparedMesh& mesh, const std::vector<Candi
   const auto remesh = [&](const std::vector<Vec3>& V) {
     return remeshHeightField(TriMesh{V, mesh.unit.F}, mesh.topology, out.facePart, directions, RemeshOptions{});
   };
-  // Faces of each part of a mesh with a per-face part, as separate meshes.
   const auto splitParts = [&](const TriMesh& m, const std::vector<int>& facePart) {
-    std::vector<TriMesh> parts(numParts);
-    std::vector<int> index(m.V.size(), -1), owner(m.V.size(), -1);
-    for (int f = 0; f < m.numFaces(); ++f) {
-      TriMesh& part = parts[facePart[f]];
-      Face t;
-      for (int k = 0; k < 3; ++k) {
-        const int v = m.F[f][k];
-        if (owner[v] != facePart[f]) owner[v] = facePart[f], index[v] = part.numVertices(), part.V.push_back(m.V[v]);
-        t[k] = index[v];
-      }
-      part.F.push_back(t);
-    }
-    return parts;
+    return splitByPart(m, facePart, numParts);
   };
 
   std::vector<Vec3> V = mesh.unit.V;
@@ -298,12 +396,68 @@ DeformedResult deformAndRemesh(const PreparedMesh& mesh, const std::vector<Candi
     if (!haveRemesh) remeshed = remesh(V);
     out.remeshedFaces = remeshed.removedFaces;
     out.failures = std::move(remeshed.failures);
+    out.failedParts = std::move(remeshed.failedParts);
     out.deformed = transformed(remeshed.mesh, mesh.toUnit, /*inverse=*/true);
     out.deformedFacePart = std::move(remeshed.facePart);
     progress.report("remeshing", 1.0);
   }
+  {
+    // The same measure as the checker's deviation, per part and with fewer samples.
+    const std::vector<TriMesh> emitted = splitParts(out.deformed, out.deformedFacePart);
+    const std::vector<TriMesh> input = splitParts(mesh.loaded.mesh, out.facePart);
+    const double diagonal = boundingBoxDiagonal(mesh.loaded.mesh);
+    out.partDeviation.assign(numParts, 0.0);
+    tbb::parallel_for(0, numParts, [&](int p) {
+      out.partDeviation[p] = diagonal > 0.0 ? hausdorffDistance(emitted[p], input[p], 5000) / diagonal : 0.0;
+    });
+  }
   return out;
 }
+
+namespace {
+
+void repairFailingParts(const PreparedMesh& mesh, const UserConstraints& constraints, const PipelineOptions& options,
+                        const Progress& progress, PipelineResult& r) {
+  // Sec 6.4's remeshing is the paper's last resort; it fails where a flipped
+  // region absorbed by the gamma-relaxation (Sec 4.1) reaches the part
+  // boundary or folds under the part, and ARAP fixes deep folds (d.n near -1)
+  // only by moving the surface far. Those parts give their flipped faces to
+  // labels under which they face forward: more parts where the shape needs
+  // them, instead of a smaller gamma or a d.n cut-off that adds parts on
+  // every mesh. The search continues from the current labeling.
+  for (int round = 0; round < options.repairRounds; ++round) {
+    const std::vector<int> bad = partsToRepair(r.deformed, options.maxPartDeviation);
+    if (bad.empty()) return;
+    std::vector<CandidateSet> sets = r.sets;
+    const int64_t removed = removeFlippedEntries(sets, r.deformed, bad, mesh.areas);
+    if (removed == 0) return;
+    progress.report("repair", double(round + 1) / options.repairRounds);
+    SegmentResult next;
+    {
+      const StageTimer timer(&r.times, "segmentation (repair)");
+      const SegmentationProblem problem = makeProblem(mesh, sets, constraints, options);
+      AlphaExpansionSolver solver(problem);
+      solver.setLabeling(relabelRemoved(mesh.topology, sets, r.segmentation.labels), options.seed + round);
+      solver.run(progress);
+      next = {solver.labels(), solver.energy(), 0, solver.stats()};
+      if (next.energy.hard > 0) {  // stuck from this start: search afresh on the smaller sets
+        SegmentOptions sopt;
+        sopt.restarts = options.restarts;
+        sopt.seed = options.seed + round + 1;
+        sopt.threads = options.threads;
+        next = segment(problem, sopt, progress);
+      }
+    }
+    if (next.energy.hard > 0) return;  // keep the emitted-able result we have
+    r.sets = std::move(sets);
+    r.segmentation = std::move(next);
+    r.deformed = deformAndRemesh(mesh, r.sets, r.segmentation.labels, constraints, options, progress, &r.times);
+    r.repairRounds = round + 1;
+    r.repairedEntries += removed;
+  }
+}
+
+}  // namespace
 
 PipelineResult runPipeline(const PreparedMesh& mesh, const UserConstraints& constraints,
                            const PipelineOptions& options, const Progress& progress) {
@@ -358,6 +512,7 @@ PipelineResult runPipeline(const PreparedMesh& mesh, const UserConstraints& cons
                           faces);
   }
   r.deformed = deformAndRemesh(mesh, r.sets, r.segmentation.labels, constraints, options, progress, &r.times);
+  repairFailingParts(mesh, constraints, options, progress, r);
   return r;
 }
 

@@ -36,6 +36,11 @@ struct PipelineOptions {
   std::optional<Vec3> buildVolume;  ///< (C4) cuboid X, Y, Z in input units; none = unlimited
   int arapIterations = 10;      ///< Sec 6/7: ARAP iterations
   bool deform = true;           ///< run ARAP before remeshing; false = remesh only (Fig. 8's artifacts)
+  double maxPartDeviation = 0.02; ///< a part whose deformed surface is farther than this from its input
+                                  ///< (sampled Hausdorff, fraction of the bbox diagonal), or which the
+                                  ///< remeshing could not fix, gives up its flipped faces and the
+                                  ///< segmentation continues (see repairRounds)
+  int repairRounds = 3;         ///< at most this many such rounds; 0 = emit the first result as it is
 };
 
 /// The input in the unit cube (Sec 8.1) with everything later stages share.
@@ -95,6 +100,9 @@ struct DeformedResult {
   double arapResidual = 0.0;        ///< Eq. 13 (unit-cube units)
   int violatingBefore = 0, violatingAfterArap = 0, remeshedFaces = 0;
   std::vector<std::string> failures;  ///< constraints that could not be met, with where and why
+  std::vector<int> failedParts;     ///< ascending ids of the parts `failures` speaks of
+  std::vector<double> partDeviation;///< per part: sampled Hausdorff distance of its emitted surface to its
+                                    ///< input faces, fraction of the input's bbox diagonal
 };
 
 DeformedResult deformAndRemesh(const PreparedMesh& mesh, const std::vector<CandidateSet>& sets,
@@ -110,6 +118,8 @@ struct PipelineResult {
   SegmentResult segmentation;
   DeformedResult deformed;
   StageTimes times;
+  int repairRounds = 0;             ///< rounds that took flipped faces out of failing parts' sets
+  int64_t repairedEntries = 0;      ///< set entries taken out by them
 };
 
 /// Runs every stage on a prepared mesh.

@@ -42,7 +42,9 @@ nlohmann::json optionsToJson(const PipelineOptions& o) {
                       {"threads", o.threads},
                       {"shell", o.shell},
                       {"arap_iterations", o.arapIterations},
-                      {"deform", o.deform}};
+                      {"deform", o.deform},
+                      {"max_part_deviation", o.maxPartDeviation},
+                      {"repair_rounds", o.repairRounds}};
   if (o.buildVolume) j["build_volume"] = {o.buildVolume->x(), o.buildVolume->y(), o.buildVolume->z()};
   else j["build_volume"] = nullptr;
   return j;
@@ -61,6 +63,8 @@ PipelineOptions optionsFromJson(const nlohmann::json& j, const std::string& sour
   readField(j, "shell", &o.shell, source);
   readField(j, "arap_iterations", &o.arapIterations, source);
   readField(j, "deform", &o.deform, source);
+  readField(j, "max_part_deviation", &o.maxPartDeviation, source);
+  readField(j, "repair_rounds", &o.repairRounds, source);
   if (j.contains("build_volume") && !j["build_volume"].is_null()) {
     o.buildVolume = readVec3(j["build_volume"], source, "options.build_volume");
   }

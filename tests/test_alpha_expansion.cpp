@@ -204,6 +204,33 @@ TEST(AlphaExpansion, ShellConstraintForbidsInterlockingSeam) {
   EXPECT_GT(usedInterlocking, 0) << "without Eq. 4 label 1 is as good as label 2, some seed should keep it";
 }
 
+TEST(AlphaExpansion, SeamFreeStartHasNoHardTerm) {
+  // Set 0 reaches below the equator with flagged (flipped) entries there; sets
+  // 1 and 2 cover the same faces without flags. Starting from the first label
+  // in order puts the flagged faces on a seam whenever set 0 comes first; the
+  // seam-free start never does, so expansions (which never raise the energy)
+  // cannot end with a hard term (fertility, scorpion, skull, vaselion did).
+  Scene s(test::makeSphere(16, 32));
+  s.addSet(Vec3::UnitZ(), [&](int f) { return s.centroid(f).z() > -0.5; });
+  for (size_t i = 0; i < s.sets[0].faces.size(); ++i)
+    if (s.centroid(s.sets[0].faces[i]).z() < 0) s.sets[0].flags[i] = kFlipped;
+  s.addSet(-Vec3::UnitZ(), [&](int f) { return s.centroid(f).z() < 0; });
+  s.addSet(Vec3::UnitZ(), [&](int f) { return s.centroid(f).z() > 0; });
+  int firstInOrderHard = 0;
+  for (uint64_t seed = 1; seed <= 12; ++seed) {
+    AlphaExpansionSolver seamFree(s.problem(1000.0, false));
+    seamFree.initializeRandom(seed, StartLabeling::kSeamFreeFirst);
+    EXPECT_EQ(seamFree.energy().hard, 0) << "seed " << seed;
+    seamFree.run();
+    EXPECT_EQ(seamFree.energy().hard, 0) << "seed " << seed;
+    AlphaExpansionSolver firstInOrder(s.problem(1000.0, false));
+    firstInOrder.initializeRandom(seed, StartLabeling::kFirstInOrder);
+    firstInOrderHard += firstInOrder.energy().hard > 0;
+    expectSameEnergy(firstInOrder.energy(), evaluateEnergy(s.problem(1000.0, false), firstInOrder.labels()));
+  }
+  EXPECT_GT(firstInOrderHard, 0) << "some order puts set 0 first, and its flagged faces on the seam";
+}
+
 TEST(AlphaExpansion, NoSeamConstraintMovesTheSeam) {
   // Overlapping caps: the seam may run anywhere in the band |z| < 0.3; the
   // shortest circles there are its rims.

@@ -5,6 +5,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include <cstdio>
 #include <set>
 
@@ -174,6 +176,7 @@ TEST(Pipeline, GammaSweepTradesPartsForDeformation) {
   const PreparedMesh prepared = prepareMesh(loadMesh(*path));
   PipelineOptions o = fastOptions();
   o.restarts = 4;
+  o.repairRounds = 0;  // the paper's method alone: the repair trades parts for deviation on its own
   o.gamma = 0.0;
   const PipelineResult strict = runPipeline(prepared, {}, o);
   EXPECT_EQ(strict.deformed.arapResidual, 0.0);
@@ -187,6 +190,40 @@ TEST(Pipeline, GammaSweepTradesPartsForDeformation) {
     expectHeightFields(r, false);
     std::printf("gamma %.3f: %zu parts, ARAP residual %.4g\n", gamma, r.deformed.parts.size(), r.deformed.arapResidual);
   }
+}
+
+TEST(Pipeline, PartsFarFromTheirInputGiveUpTheirFlippedFaces) {
+  // repairFailingParts: a part whose deformed surface ends farther from its
+  // input than maxPartDeviation hands its flipped faces to labels under which
+  // they face forward, so fewer faces need deforming and the parts stay
+  // height fields. The bound is set below what the unrepaired run reaches, so
+  // the repair has to act.
+  const PreparedMesh prepared = prepareMesh(asLoaded(test::makeDefaultModelForTests()));
+  PipelineOptions o = fastOptions();
+  o.repairRounds = 0;
+  const PipelineResult plain = runPipeline(prepared, {}, o);
+  ASSERT_EQ(plain.repairRounds, 0);
+  ASSERT_EQ(plain.deformed.partDeviation.size(), plain.deformed.parts.size());
+  const double worst = *std::max_element(plain.deformed.partDeviation.begin(), plain.deformed.partDeviation.end());
+  ASSERT_GT(worst, 0.0) << "the default model's sets absorb back faces, so some part must be deformed";
+  ASSERT_GT(plain.deformed.violatingBefore, 0);
+
+  o.repairRounds = 1;
+  o.maxPartDeviation = 0.5 * worst;
+  const PipelineResult repaired = runPipeline(prepared, {}, o);
+  EXPECT_EQ(repaired.repairRounds, 1);
+  EXPECT_GT(repaired.repairedEntries, 0);
+  EXPECT_LT(repaired.deformed.violatingBefore, plain.deformed.violatingBefore);
+  EXPECT_EQ(repaired.segmentation.energy.hard, 0);
+  expectHeightFields(repaired, false);
+  // The taken-out entries are gone from the sets the result reports.
+  int64_t plainEntries = 0, repairedEntries = 0;
+  for (const CandidateSet& s : plain.sets) plainEntries += static_cast<int64_t>(s.faces.size());
+  for (const CandidateSet& s : repaired.sets) repairedEntries += static_cast<int64_t>(s.faces.size());
+  EXPECT_EQ(plainEntries - repairedEntries, repaired.repairedEntries);
+  std::printf("worst part %.4f of the diagonal, C1 violations %d; bound %.4f: %d violations, %zu parts (was %zu)\n",
+              worst, plain.deformed.violatingBefore, o.maxPartDeviation, repaired.deformed.violatingBefore,
+              repaired.deformed.parts.size(), plain.deformed.parts.size());
 }
 
 TEST(Pipeline, ImpossiblePaintedRegionIsNamedBeforeTheSearch) {

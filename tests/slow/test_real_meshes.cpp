@@ -11,8 +11,14 @@
 //  * Fig. 8: deforming first (Sec 6) stays closer to the input than remeshing
 //    the same labeling directly (--no-deform, Sec 6.4 alone). The labeling does
 //    not depend on --no-deform, so the two runs differ only in that stage.
-// Measured with --directions 200 --restarts 2 (Dec 2026): spot 4.1% (direct
-// remeshing 5.2%), bimba 2.5% (3.0%), spot --shell 3.0% (3.3%). About 30 s.
+//    That comparison runs with --repair-rounds 0 on both sides: the repair
+//    (PipelineOptions::repairRounds) changes the labeling where the stage it
+//    follows did badly, so with it the two runs would no longer share one.
+// fertility and vaselion are here because the search used to end on them with
+// hard terms left (11 each) and parting refused them; they must now pass.
+// Measured with --directions 200 --restarts 2 (Dec 2026), repaired run /
+// unrepaired / unrepaired without deformation: spot 1.24% / 4.1% / 5.2%,
+// bimba 1.83% / 2.5% / 3.0%. About a minute on 2 cores.
 #include "tests/support.h"
 
 #include <gtest/gtest.h>
@@ -73,21 +79,31 @@ TEST_P(RealMesh, SegmentedPartsPassTheCheckAndStayClose) {
   // Same labeling, remeshed without deformation: may fail the deviation check
   // (so its exit code is not asserted), but writes its result.json.
   const std::string direct = dir + "/direct";
-  test::runCommand(exe + " segment '" + *path + "' -o '" + direct + "' --directions 200 --restarts 2 " + c.args +
-                       " --no-deform --quiet",
-                   &log);
-  nlohmann::json directResult;
+  const std::string unrepaired = dir + "/unrepaired";
+  const std::string common = " --directions 200 --restarts 2 --repair-rounds 0 " + std::string(c.args) + " --quiet";
+  test::runCommand(exe + " segment '" + *path + "' -o '" + unrepaired + "'" + common, &log);
+  test::runCommand(exe + " segment '" + *path + "' -o '" + direct + "'" + common + " --no-deform", &log);
+  nlohmann::json unrepairedResult, directResult;
+  std::ifstream(unrepaired + "/result.json") >> unrepairedResult;
   std::ifstream(direct + "/result.json") >> directResult;
-  ASSERT_TRUE(directResult.contains("totals")) << log;
+  ASSERT_TRUE(unrepairedResult.contains("totals") && directResult.contains("totals")) << log;
+  const double deformedHausdorff = unrepairedResult.at("totals").at("hausdorff").get<double>();
   const double directHausdorff = directResult.at("totals").at("hausdorff").get<double>();
-  std::printf("  without deformation: Hausdorff %.4f\n", directHausdorff);
+  std::printf("  without repair: Hausdorff %.4f; without repair or deformation: %.4f\n", deformedHausdorff,
+              directHausdorff);
   // 2% for the sampling: both numbers are sampled estimates of a maximum.
-  EXPECT_LE(totals.at("hausdorff").get<double>(), 1.02 * directHausdorff);
+  EXPECT_LE(deformedHausdorff, 1.02 * directHausdorff);
+  // Informational: parts the repair could not bring within its bound (a target; the checker's 5% is the limit).
+  for (const nlohmann::json& part : result.at("parts"))
+    if (part.at("hausdorff").get<double>() > result.at("parameters").at("max_part_deviation").get<double>())
+      std::printf("  part %d still %.4f from its input after %d repair rounds\n", part.at("id").get<int>(),
+                  part.at("hausdorff").get<double>(), totals.at("repair_rounds").get<int>());
 }
 
-// Small meshes only: together well under a minute on 2 cores.
+// Small meshes only: together a few minutes on 2 cores.
 INSTANTIATE_TEST_SUITE_P(Shared, RealMesh,
-                         testing::Values(Case{"spot.ply", ""}, Case{"bimba.ply", ""}, Case{"spot.ply", "--shell"}),
+                         testing::Values(Case{"spot.ply", ""}, Case{"bimba.ply", ""}, Case{"spot.ply", "--shell"},
+                                         Case{"fertility.ply", ""}, Case{"vaselion.ply", ""}),
                          [](const testing::TestParamInfo<Case>& info) {
                            std::string name = fs::path(info.param.mesh).stem().string();
                            if (std::string(info.param.args).find("shell") != std::string::npos) name += "_shell";
