@@ -136,6 +136,7 @@ struct AlphaExpansionSolver::Impl {
   std::vector<int64_t> blockStamp, lastTried, dropStamp;
   std::vector<int> order;
   int pos = 0;
+  std::vector<char> disabled;  // per label: kept out of expansions during a label-removal trial
   ExpansionStats stats;
 
   // Expansion scratch, reused by every expansion.
@@ -167,6 +168,7 @@ struct AlphaExpansionSolver::Impl {
     nodeNoSeam.resize(model->maxLabelSize);
     x.resize(model->maxLabelSize);
     mustKeep.assign(model->maxLabelSize, 0);
+    disabled.assign(nl, 0);
     updateScale();
   }
 
@@ -655,18 +657,13 @@ struct AlphaExpansionSolver::Impl {
     return changed;
   }
 
-  ExpansionStep step() {
-    if (!initialized) initialize(1, StartLabeling::kSeamFreeFirst);
-    ExpansionStep r;
-    const int nl = numLabels();
-    if (nl == 0) {
-      r.cycleDone = r.converged = true;
-      return r;
-    }
-    const int alpha = order[pos];
+  /// The expansion on alpha unless it is disabled or proven unable to lower the energy.
+  void tryExpansion(int alpha, ExpansionStep& r) {
     r.label = alpha;
     ++stepIndex;
-    if (options.skipHopeless && !dirty(alpha)) {
+    if (disabled[alpha]) {
+      r.skipped = true;
+    } else if (options.skipHopeless && !dirty(alpha)) {
       r.skipped = true;
       ++stats.skippedUnchanged;
     } else if (options.skipHopeless && coarseGain(alpha) <= eps) {
@@ -679,6 +676,18 @@ struct AlphaExpansionSolver::Impl {
     }
     if (r.skipped) ++stats.expansionsSkipped;
     lastTried[alpha] = stepIndex;  // also after success: an alpha-move is optimal among alpha-moves
+  }
+
+  ExpansionStep step() {
+    if (!initialized) initialize(1, StartLabeling::kSeamFreeFirst);
+    ExpansionStep r;
+    const int nl = numLabels();
+    if (nl == 0) {
+      r.cycleDone = r.converged = true;
+      return r;
+    }
+    const int alpha = order[pos];
+    tryExpansion(alpha, r);
     sinceImprovement = r.improved ? 0 : sinceImprovement + 1;
     if (++pos == nl) {
       pos = 0;
@@ -689,21 +698,173 @@ struct AlphaExpansionSolver::Impl {
     return r;
   }
 
-  void run(const Progress& progress) {
-    if (!initialized) initialize(1, StartLabeling::kSeamFreeFirst);
+  void converge(const Progress& progress, bool report) {
     const int nl = std::max(1, numLabels());
     int cycles = 0, sinceReport = 0;
     for (;;) {
       progress.checkCancel();
       const ExpansionStep s = step();
       if (s.converged || (s.cycleDone && ++cycles >= options.maxCycles)) break;
-      if (++sinceReport >= 64) {
+      if (report && ++sinceReport >= 64) {
         sinceReport = 0;
         progress.report("segmentation", std::min(1.0, (cycles + double(pos) / nl) / std::max(1, options.maxCycles)));
       }
     }
+  }
+
+  void run(const Progress& progress) {
+    if (!initialized) initialize(1, StartLabeling::kSeamFreeFirst);
+    converge(progress, true);
     refreshEnergy();
     progress.report("segmentation", 1.0);
+  }
+
+  // --- label removal --------------------------------------------------------
+
+  /// Gives face f label l and keeps everything derived from the labeling
+  /// (counts, blocks, energy, stamps) current, as an accepted expansion does.
+  void moveFace(int f, int l) {
+    const int old = labels[f];
+    if (old == l) return;
+    const ModelLabel& L = model->labels[l];
+    const bool s = LabelingModel::entryNoSeam(L.flags[entryOf(L, f)], mask[f]);
+    for (int k = model->adjOffset[f]; k < model->adjOffset[f + 1]; ++k) {
+      const SeamEdge& e = model->edges[model->adjEdge[k]];
+      const int g = other(e, f);
+      const PairCost before = currentCost(e), after = costAt(e, f, l, s, labels[g], noSeam[g]);
+      blockStamp[model->faceBlock[g]] = stepIndex;
+      if (before == after) continue;
+      const int64_t dh = (after == kHard) - (before == kHard);
+      const double ds = (after == kSeam ? e.length : 0.0) - (before == kSeam ? e.length : 0.0);
+      addBlockCost(e, dh, ds);
+      energy.hard += dh;
+      energy.seam += ds;
+    }
+    if (count[l] == 0) energy.labelCost += cost(l);
+    removeFromLabel(f, old);
+    addToLabel(f, l);
+    if (count[old] == 0) energy.labelCost -= cost(old);
+    labels[f] = l;
+    noSeam[f] = s;
+    blockStamp[model->faceBlock[f]] = stepIndex;
+  }
+
+  /// The label face f should take when its own label `beta` goes: a
+  /// neighbour's label that contains it and allows it, seam-free there if
+  /// possible; with `anyLabel`, also labels no neighbour has. -1 if none.
+  int replacementLabel(int f, int beta, bool anyLabel) const {
+    int best = -1, bestScore = -1;
+    const auto consider = [&](int l, int score) {
+      if (l == beta || disabled[l]) return;
+      const ModelLabel& L = model->labels[l];
+      const int i = entryOf(L, f);
+      if (i < 0 || !LabelingModel::entryAllowed(L.flags[i], mask[f])) return;
+      score += 4 * !LabelingModel::entryNoSeam(L.flags[i], mask[f]);
+      if (score > bestScore) best = l, bestScore = score;
+    };
+    for (int k = model->adjOffset[f]; k < model->adjOffset[f + 1]; ++k) consider(labels[other(model->edges[model->adjEdge[k]], f)], 2);
+    if (best >= 0 || !anyLabel) return best;
+    for (const int l : order) consider(l, count[l] > 0);
+    return best;
+  }
+
+  /// Moves every face of `beta` to a replacement label, growing inwards from
+  /// the region's border so that most faces join a neighbour. False (labels
+  /// partly moved) if some face has no other label.
+  bool evacuate(int beta) {
+    std::vector<int> front;
+    const ModelLabel& B = model->labels[beta];
+    for (int i = 0; i < B.size; ++i)
+      if (labels[B.faces[i]] == beta) front.push_back(B.faces[i]);
+    while (!front.empty()) {
+      std::vector<int> later;
+      for (const int f : front)
+        if (labels[f] == beta) {
+          const int l = replacementLabel(f, beta, false);
+          if (l >= 0) moveFace(f, l);
+          else later.push_back(f);
+        }
+      if (later.size() == front.size()) {  // no neighbour offers a label: take any
+        for (const int f : later) {
+          const int l = replacementLabel(f, beta, true);
+          if (l < 0) return false;
+          moveFace(f, l);
+        }
+        later.clear();
+      }
+      front = std::move(later);
+    }
+    return true;
+  }
+
+  /// One label-removal move: empty `beta`, let expansions (without beta)
+  /// settle, keep the result if the energy fell, else restore.
+  bool tryRemoveLabel(int beta, const Progress& progress) {
+    const std::vector<int> saved = labels;
+    const Energy before = energy;
+    ++stepIndex;
+    disabled[beta] = 1;
+    ++stats.labelRemovalsTried;
+    bool better = false;
+    try {
+      if (evacuate(beta)) {
+        // Only the labels in use compete for beta's faces: a trial must stay
+        // cheap (a full pass visits every label), and a label that is not in
+        // use would have to pay its cost anyway. The final pass in
+        // removeLabels() brings every label back in.
+        const std::vector<int> inUse = used;
+        for (int cycle = 0; cycle < options.maxCycles; ++cycle) {
+          bool improved = false;
+          for (const int alpha : inUse) {
+            progress.checkCancel();
+            ExpansionStep r;
+            tryExpansion(alpha, r);
+            improved = improved || r.improved;
+          }
+          if (!improved) break;
+        }
+        better = energy.hard < before.hard || (energy.hard == before.hard && energy.finite() < before.finite() - eps);
+      }
+    } catch (...) {
+      disabled[beta] = 0;
+      throw;
+    }
+    disabled[beta] = 0;
+    if (better) {
+      ++stats.labelRemovals;
+      return true;
+    }
+    ++stepIndex;
+    for (int f = 0; f < model->numFaces; ++f)
+      if (labels[f] != saved[f]) moveFace(f, saved[f]);
+    refreshEnergy();
+    return false;
+  }
+
+  /// Label-removal moves over the labels in use, smallest first, until a pass
+  /// removes none. An expansion lowers a label's cost only when all of its
+  /// faces switch to one alpha; a label whose faces would go to several
+  /// neighbours survives every expansion. This move tests exactly that.
+  int removeLabels(const Progress& progress) {
+    if (!initialized) initialize(1, StartLabeling::kSeamFreeFirst);
+    const int64_t before = stats.labelRemovals;
+    bool any = false;
+    for (int pass = 0; pass < 4; ++pass) {
+      std::vector<int> candidates = used;
+      std::sort(candidates.begin(), candidates.end(),
+                [&](int a, int b) { return count[a] != count[b] ? count[a] < count[b] : a < b; });
+      bool removed = false;
+      for (const int beta : candidates)
+        if (count[beta] > 0 && used.size() > 1) removed = tryRemoveLabel(beta, progress) || removed;
+      any = any || removed;
+      if (!removed) break;
+    }
+    if (any) {
+      sinceImprovement = 0;
+      converge(progress, false);
+    }
+    refreshEnergy();
+    return static_cast<int>(stats.labelRemovals - before);
   }
 
   std::vector<int> violatingFaces() const {
@@ -753,6 +914,7 @@ void AlphaExpansionSolver::setLabeling(const std::vector<int>& labels, uint64_t 
 
 ExpansionStep AlphaExpansionSolver::step() { return impl_->step(); }
 void AlphaExpansionSolver::run(const Progress& progress) { impl_->run(progress); }
+int AlphaExpansionSolver::removeLabels(const Progress& progress) { return impl_->removeLabels(progress); }
 
 void AlphaExpansionSolver::setConstraints(const UserConstraints& constraints) {
   Impl& s = *impl_;
@@ -828,7 +990,17 @@ SegmentResult segment(const std::shared_ptr<const AlphaExpansionSolver::Model>& 
   int best = 0;
   for (int r = 1; r < restarts; ++r)
     if (results[r].energy < results[best].energy) best = r;  // ties keep the lower index
-  return results[best];
+  if (!options.removeLabels) return results[best];
+  // Label removal on the winner only: it costs a few expansions per label in
+  // use, and a restart that loses by a label would rarely win by removing one.
+  AlphaExpansionSolver solver(model, options.expansion);
+  solver.setLabeling(results[best].labels, splitmix64(options.seed + splitmix64(static_cast<uint64_t>(best) + 1)));
+  solver.run(progress);
+  solver.removeLabels(progress);
+  ExpansionStats stats = results[best].stats;
+  stats.labelRemovalsTried = solver.stats().labelRemovalsTried;
+  stats.labelRemovals = solver.stats().labelRemovals;
+  return {solver.labels(), solver.energy(), best, stats};
 }
 
 }  // namespace parting

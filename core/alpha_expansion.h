@@ -83,6 +83,7 @@ struct ExpansionStats {
   int64_t skippedUnchanged = 0;  ///< of expansionsSkipped: nothing near L_alpha changed since alpha last failed
   int64_t skippedBound = 0;      ///< of expansionsSkipped: the gain bound was <= 0
   int64_t improvements = 0;      ///< expansions that were accepted
+  int64_t labelRemovalsTried = 0, labelRemovals = 0;  ///< label-removal moves tried / kept
 };
 
 /// One interior edge of the face graph with what Eq. 4 and Eq. 7 need. For the
@@ -138,6 +139,14 @@ class AlphaExpansionSolver {
   ExpansionStep step();
   /// Runs steps until converged or maxCycles; throws Cancelled if progress is cancelled.
   void run(const Progress& progress = {});
+  /// Label-removal moves: for each label in use, smallest first, move its
+  /// faces to neighbouring labels, let the labels in use re-expand, and keep
+  /// the result if the energy fell, else restore; repeated while a pass
+  /// removes one, then a full run. An expansion drops a label only when all of
+  /// its faces switch to one alpha, so a label whose faces would go to several
+  /// neighbours survives every expansion; this move tests exactly that.
+  /// Returns the labels removed. Never raises the energy.
+  int removeLabels(const Progress& progress = {});
 
   /// Incremental edits (Sec 5.3): the energy changes, the labeling is kept and
   /// later steps continue from it. Marks every label for re-examination.
@@ -169,6 +178,8 @@ struct SegmentOptions {
                          ///< Restart r starts kSeamFreeFirst for even r, kFirstInOrder for odd r
   uint64_t seed = 1;     ///< restart r uses its own stream derived from (seed, r)
   int threads = 0;       ///< restarts run in parallel; 0 = all cores
+  bool removeLabels = true;  ///< label-removal moves (AlphaExpansionSolver::removeLabels) on the best restart.
+                             ///< 200 directions: spot, bimba, nefertiti one label fewer, fertility 22 -> 16
 };
 
 struct SegmentResult {
