@@ -33,6 +33,18 @@ void printSummary(const PipelineResult& result, const CheckReport& report, const
                d.parts.size(), labels.size(), e.seam, e.finite());
   std::fprintf(stderr, "parting: C1 violations %d before ARAP, %d after; %d faces remeshed; Hausdorff %.3g%% of the diagonal\n",
                d.violatingBefore, d.violatingAfterArap, d.remeshedFaces, 100.0 * report.hausdorff);
+  if (result.mill) {
+    const MillSettings& s = result.mill->settings;
+    std::fprintf(stderr, "parting: mill: ball radius %.4g, stepover %.4g, feed %.4g, tolerance %.3g (%s)\n",
+                 s.toolRadius, s.stepover, s.feed, s.tolerance, unitName(result.options.units));
+    for (size_t id = 0; id < result.mill->parts.size(); ++id) {
+      const MilledPart& m = result.mill->parts[id];
+      std::fprintf(stderr, "parting: mill_%02zu: stock %.4g x %.4g x %.4g, %zu tool points, unreachable %.4g of %.4g (%.2f%%)%s\n",
+                   id, m.stockMax.x(), m.stockMax.y(), m.stockMax.z(), m.toolpath.size(), m.reach.unreachableArea,
+                   m.reach.area, m.reach.area > 0 ? 100.0 * m.reach.unreachableArea / m.reach.area : 0.0,
+                   m.solidCheck.ok() ? "" : (", SOLID CHECK FAILED: " + m.solidCheck.problem).c_str());
+    }
+  }
   std::fprintf(stderr, "parting: check %s -> %s\n", report.ok ? "passed" : "FAILED", outDir.c_str());
 }
 
@@ -57,7 +69,8 @@ int runSegment(const SegmentArgs& args) {
       cli.message("wrote segmentation problem to " + args.dumpMrfPath);
     }
 
-    const PipelineResult result = runPipeline(mesh, constraints, args.options, cli.progress());
+    PipelineResult result = runPipeline(mesh, constraints, args.options, cli.progress());
+    runProcessStage(mesh, result, cli.progress());
     // The built-in model has no file: its copy in the output is what gets checked.
     writeOutputDirectory(args.outDir, mesh, result, /*writeInputCopy=*/args.input.empty());
     const std::string checkedInput = args.input.empty() ? args.outDir + "/input.obj" : args.input;

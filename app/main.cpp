@@ -50,6 +50,43 @@ void addPipelineOptions(CLI::App* cmd, PipelineOptions& o, std::string& buildVol
   cmd->add_flag("--no-refine", [&o](int64_t) { o.refineDirections = false; }, "no adaptive direction refinement");
 }
 
+// --process and its parameters (issue #5). Lengths are model units; an
+// option not given keeps its default rule (core/mill.h).
+struct ProcessFlags {
+  std::string process = "surface", units = "model";
+  double toolRadius = 0.0, stepover = 0.0;
+  CLI::Option *toolRadiusOpt = nullptr, *stepoverOpt = nullptr;
+};
+
+void addProcessOptions(CLI::App* cmd, PipelineOptions& o, ProcessFlags& f) {
+  cmd->add_option("--process", f.process, "what to fabricate: surface (parts only) or mill (3-axis milling)")
+      ->capture_default_str();
+  cmd->add_option("--units", f.units, "unit label written into the outputs: model or mm (nothing is scaled)")
+      ->capture_default_str();
+  f.toolRadiusOpt = cmd->add_option("--tool-radius", f.toolRadius,
+                                    "mill: ball-end radius, model units (default 1% of the longest bbox side)");
+  f.stepoverOpt = cmd->add_option("--stepover", f.stepover, "mill: raster spacing, model units (default 0.4 x radius)");
+  cmd->add_option("--feed", o.mill.feed, "mill: cutting feed, model units per minute")->capture_default_str();
+}
+
+int finishProcessOptions(PipelineOptions& o, const ProcessFlags& f) {
+  const std::optional<Process> p = parseProcess(f.process);
+  if (!p) {
+    std::fprintf(stderr, "parting: --process must be surface or mill, got '%s'\n", f.process.c_str());
+    return kExitBadInput;
+  }
+  const std::optional<LengthUnit> u = parseUnit(f.units);
+  if (!u) {
+    std::fprintf(stderr, "parting: --units must be model or mm, got '%s'\n", f.units.c_str());
+    return kExitBadInput;
+  }
+  o.process = *p;
+  o.units = *u;
+  if (f.toolRadiusOpt->count()) o.mill.toolRadius = f.toolRadius;
+  if (f.stepoverOpt->count()) o.mill.stepover = f.stepover;
+  return kExitOk;
+}
+
 int finishPipelineOptions(PipelineOptions& o, const std::string& buildVolume, bool noShell, bool noDeform) {
   if (noShell) o.shell = false;
   if (noDeform) o.deform = false;
@@ -100,6 +137,8 @@ int main(int argc, char** argv) {
   segment->add_option("--dump-mrf", seg.dumpMrfPath, "also write the segmentation problem (text format, see README)");
   segment->add_flag("-q,--quiet", seg.quiet, "no progress output");
   addPipelineOptions(segment, seg.options, buildVolume, noShell, noDeform);
+  ProcessFlags processFlags;
+  addProcessOptions(segment, seg.options, processFlags);
 
   CheckArgs chk;
   CLI::App* check = app.add_subcommand("check", "verify an output directory against its input");
@@ -163,6 +202,7 @@ int main(int argc, char** argv) {
 
   if (*segment) {
     if (const int rc = finishPipelineOptions(seg.options, buildVolume, noShell, noDeform)) return rc;
+    if (const int rc = finishProcessOptions(seg.options, processFlags)) return rc;
     return runSegment(seg);
   }
   if (*check) return runCheck(chk);

@@ -368,6 +368,7 @@ void OptimizationWorker::loop() {
     result.segmentation.energy = s.solver->energy();
     result.segmentation.stats = s.solver->stats();
     result.deformed = *s.deformed;
+    runProcessStage(*s.mesh, result);
     timed("export", [&] { writeOutputDirectory(dir, *s.mesh, result, s.mesh->loaded.path.empty()); });
     s.stage = "idle";
     s.log(LogEntry::Level::Info, "exported to " + dir);

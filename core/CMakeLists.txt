@@ -5,6 +5,6 @@ target_include_directories(parting_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_options(parting_core PRIVATE -Wall -Wextra)
 target_link_libraries(parting_core
   PUBLIC Eigen3::Eigen Threads::Threads nlohmann_json::nlohmann_json
-  PRIVATE CGAL::CGAL OpenMeshCore TinyGLTF::TinyGLTF PkgConfig::MAXFLOW TBB::tbb)
+  PRIVATE CGAL::CGAL OpenMeshCore TinyGLTF::TinyGLTF PkgConfig::MAXFLOW TBB::tbb ZLIB::ZLIB)
 
 

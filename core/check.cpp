@@ -2,6 +2,7 @@
 
 #include "core/errors.h"
 #include "core/mesh_io.h"
+#include "core/mill_check.h"
 #include "core/overlap.h"
 #include "core/projection.h"
 
@@ -821,6 +822,19 @@ CheckReport checkOutputDirectory(const std::string& inputPath, const std::string
   progress.checkCancel();
   for (size_t i = 0; i < c3.size(); ++i)
     if (entries[i].readable) report.parts[i].items[2] = c3[i];
+  // --process mill (core/mill_check.h): each part's solid and G-code.
+  if (result && result->value("process", std::string()) == "mill") {
+    const nlohmann::json summary = result->value("mill", nlohmann::json::object());
+    tbb::parallel_for(size_t(0), entries.size(), [&](size_t i) {
+      progress.checkCancel();
+      std::vector<CheckItem> items =
+          entries[i].readable ? checkMillPart((*result)["parts"][i], summary.is_object() ? summary : nlohmann::json::object(),
+                                              meshes[i], outDir)
+                              : std::vector<CheckItem>{skippedItem("solid", "part file unreadable"),
+                                                       skippedItem("gcode", "part file unreadable")};
+      report.parts[i].items.insert(report.parts[i].items.end(), items.begin(), items.end());
+    });
+  }
   if (distance >= 0.0)
     report.global.push_back(deviationItem(distance, boundingBoxDiagonal(input->mesh), options, &report.hausdorff));
   else
@@ -869,9 +883,15 @@ nlohmann::json CheckReport::toJson() const {
 std::string CheckReport::toTable() const {
   std::ostringstream out;
   char row[160];
-  std::snprintf(row, sizeof row, "%-6s %10s  %-5s %-5s %-5s %-5s %-9s\n", "part", "faces", "C1", "C2", "C3", "C4",
+  std::snprintf(row, sizeof row, "%-6s %10s  %-5s %-5s %-5s %-5s %-9s", "part", "faces", "C1", "C2", "C3", "C4",
                 "connected");
   out << row;
+  // Process checks (mill: solid, gcode) follow the five of every output.
+  for (size_t k = 5; !parts.empty() && k < parts[0].items.size(); ++k) {
+    std::snprintf(row, sizeof row, " %-5s", parts[0].items[k].name.c_str());
+    out << row;
+  }
+  out << '\n';
   std::vector<std::string> failures;
   for (const PartCheck& part : parts) {
     std::snprintf(row, sizeof row, "%-6d %10d ", part.id, part.faces);

@@ -1,12 +1,12 @@
 // writeOutputDirectory (core/pipeline.h): the files of `parting segment`.
 #include "core/check.h"
+#include "core/fabrication_frame.h"
+#include "core/mill_output.h"
 #include "core/pipeline.h"
-#include "core/projection.h"
+#include "core/scene_export.h"
 #include "core/session.h"
 
 #include <nlohmann/json.hpp>
-
-#include <Eigen/Eigenvalues>
 
 #include <cstdio>
 #include <filesystem>
@@ -30,49 +30,45 @@ std::string partName(int id, const char* ext) {
   return buf;
 }
 
-/// The faces of `mesh` whose part is `part`, with vertices re-indexed.
-TriMesh extractPartMesh(const TriMesh& mesh, const std::vector<int>& facePart, int part) {
-  TriMesh out;
-  std::vector<int> remap(mesh.V.size(), -1);
-  for (int f = 0; f < mesh.numFaces(); ++f) {
-    if (facePart[f] != part) continue;
-    Face t;
-    for (int k = 0; k < 3; ++k) {
-      int& r = remap[mesh.F[f][k]];
-      if (r < 0) {
-        r = out.numVertices();
-        out.V.push_back(mesh.V[mesh.F[f][k]]);
-      }
-      t[k] = r;
-    }
-    out.F.push_back(t);
-  }
-  return out;
+/// Fabrication frame of a part (core/fabrication_frame.h) as result.json lists it.
+json partFrame(const TriMesh& part, const Vec3& d) {
+  const FabricationFrame f = fabricationFrame(part, d);
+  return {{"x", vec(f.x)}, {"y", vec(f.y)}, {"z", vec(f.z)}, {"origin", vec(f.origin)}, {"extent", vec(f.extent)}};
 }
 
-/// Fabrication frame of a part: Z along d, X/Y the principal axes of the
-/// projected vertices (Sec 4.2), and the part's extent in it.
-json partFrame(const TriMesh& part, const Vec3& d) {
-  const ProjectionFrame f = makeFrame(d);
-  Eigen::Vector2d mean = Eigen::Vector2d::Zero();
-  for (const Vec3& p : part.V) mean += f.project(p);
-  mean /= std::max<size_t>(1, part.V.size());
-  Eigen::Matrix2d cov = Eigen::Matrix2d::Zero();
-  for (const Vec3& p : part.V) {
-    const Eigen::Vector2d q = f.project(p) - mean;
-    cov += q * q.transpose();
+// scene.glb: the parts exploded along their directions by a quarter of the
+// input's diagonal; the mill solids (placed from their frames) as a second
+// group beside them, one and a half bounding boxes along +x.
+void writeScene(const fs::path& dir, const PreparedMesh& mesh, const DeformedResult& d, const MillResult* mill,
+                const std::string& units) {
+  const auto box = boundingBox(mesh.loaded.mesh);
+  const double explode = 0.25 * boundingBoxDiagonal(mesh.loaded.mesh);
+  std::vector<SceneGroup> groups(1);
+  groups[0].name = "parts";
+  for (int id = 0; id < static_cast<int>(d.parts.size()); ++id) {
+    SceneNode n;
+    n.name = partName(id, "obj").substr(0, 7);
+    n.mesh = extractPartMesh(d.deformed, d.deformedFacePart, id);
+    n.offset = explode * d.parts[id].direction;
+    n.colour = partColour(id);
+    groups[0].nodes.push_back(std::move(n));
   }
-  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eig(cov);
-  const Eigen::Vector2d a = eig.eigenvectors().col(1);  // largest variance
-  const Vec3 x = (a.x() * f.u + a.y() * f.v).normalized();
-  const Vec3 y = d.cross(x);
-  Vec3 lo = Vec3::Constant(1e300), hi = Vec3::Constant(-1e300);
-  for (const Vec3& p : part.V) {
-    const Vec3 q(x.dot(p), y.dot(p), d.dot(p));
-    lo = lo.cwiseMin(q);
-    hi = hi.cwiseMax(q);
+  if (mill) {
+    SceneGroup solids;
+    solids.name = "mill";
+    solids.translation = Vec3(1.5 * (box[1].x() - box[0].x()) + explode, 0.0, 0.0);
+    for (int id = 0; id < static_cast<int>(mill->parts.size()); ++id) {
+      SceneNode n;
+      n.name = millFileName(id, "stl").substr(0, 7);
+      n.mesh = mill->parts[id].solid;
+      n.transform = mill->parts[id].frame.toInputMatrix();
+      n.offset = explode * d.parts[id].direction;
+      n.colour = partColour(id);
+      solids.nodes.push_back(std::move(n));
+    }
+    groups.push_back(std::move(solids));
   }
-  return {{"x", vec(x)}, {"y", vec(y)}, {"z", vec(d)}, {"extent", vec(part.V.empty() ? Vec3::Zero() : Vec3(hi - lo))}};
+  writeSceneGlb((dir / "scene.glb").string(), groups, units);
 }
 
 double seamLength(const PreparedMesh& mesh, const std::vector<int>& facePart) {
@@ -118,6 +114,19 @@ json totalsJson(const PreparedMesh& mesh, const PipelineResult& r, double hausdo
 
 void writeFiles(const fs::path& dir, const PreparedMesh& mesh, const PipelineResult& r) {
   const DeformedResult& d = r.deformed;
+  const std::string units = unitName(r.options.units);
+  // A result assembled without the process stage (the editor's export) gets it here.
+  PipelineResult withProcess;
+  const PipelineResult* full = &r;
+  if (r.options.process == Process::Mill && !r.mill) {
+    withProcess = r;
+    runProcessStage(mesh, withProcess);
+    full = &withProcess;
+  }
+  json millSummary = nullptr;
+  std::vector<json> millParts;
+  if (full->mill) millParts = writeMillFiles(dir.string(), *full->mill, units, &millSummary);
+  writeScene(dir, mesh, d, full->mill ? &*full->mill : nullptr, units);
   json parts = json::array();
   for (int id = 0; id < static_cast<int>(d.parts.size()); ++id) {
     const TriMesh part = extractPartMesh(d.deformed, d.deformedFacePart, id);
@@ -136,6 +145,7 @@ void writeFiles(const fs::path& dir, const PreparedMesh& mesh, const PipelineRes
                      {"frame", frame},
                      {"file", partName(id, "obj")},
                      {"stl", partName(id, "stl")}});
+    if (id < static_cast<int>(millParts.size())) parts.back()["mill"] = millParts[id];
   }
   writeObj((dir / "deformed.obj").string(), d.deformed);
 
@@ -146,7 +156,7 @@ void writeFiles(const fs::path& dir, const PreparedMesh& mesh, const PipelineRes
   const double hausdorff = hausdorffDistance(d.deformed, mesh.loaded.mesh, 100000) /
                            std::max(1e-300, boundingBoxDiagonal(mesh.loaded.mesh));
   json timings = json::object();
-  for (const auto& [name, seconds] : r.times.stages) timings[name] = seconds;
+  for (const auto& [name, seconds] : full->times.stages) timings[name] = seconds;
   const auto box = boundingBox(mesh.loaded.mesh);
   const json result = {
       {"format", "parting-result"},
@@ -162,10 +172,15 @@ void writeFiles(const fs::path& dir, const PreparedMesh& mesh, const PipelineRes
         {"bbox_max", vec(box[1])},
         {"warnings", mesh.loaded.warnings}}},
       {"parameters", optionsToJson(r.options)},
+      {"process", processName(r.options.process)},
+      {"length_unit", units},
+      {"scene", "scene.glb"},
+      {"mill", millSummary},
       {"parts", parts},
       {"totals", totalsJson(mesh, r, hausdorff)},
       {"timings", timings},
-      {"units", "input model units; directions are unit vectors in the input frame"}};
+      {"units", std::string(r.options.units == LengthUnit::Millimetre ? "mm" : "input model units") +
+                    " (length_unit); directions are unit vectors in the input frame"}};
   writeTextFile((dir / "result.json").string(), result.dump(2) + "\n");
 }
 

@@ -51,4 +51,23 @@ std::vector<Part> extractParts(const MeshTopology& topo, const std::vector<int>&
   return sorted;
 }
 
+TriMesh extractPartMesh(const TriMesh& mesh, const std::vector<int>& facePart, int part) {
+  TriMesh out;
+  std::vector<int> remap(mesh.V.size(), -1);
+  for (int f = 0; f < mesh.numFaces(); ++f) {
+    if (facePart[f] != part) continue;
+    Face t;
+    for (int k = 0; k < 3; ++k) {
+      int& r = remap[mesh.F[f][k]];
+      if (r < 0) {
+        r = out.numVertices();
+        out.V.push_back(mesh.V[mesh.F[f][k]]);
+      }
+      t[k] = r;
+    }
+    out.F.push_back(t);
+  }
+  return out;
+}
+
 }  // namespace parting

@@ -21,4 +21,8 @@ struct Part {
 std::vector<Part> extractParts(const MeshTopology& topo, const std::vector<int>& labels,
                                const std::vector<CandidateSet>& sets, std::vector<int>* facePart);
 
+/// The faces of `mesh` whose entry in `facePart` is `part`, in face order,
+/// with vertices re-indexed in order of first use (the part_NN.obj layout).
+TriMesh extractPartMesh(const TriMesh& mesh, const std::vector<int>& facePart, int part);
+
 }  // namespace parting

@@ -76,6 +76,7 @@ void validatePipelineOptions(const PipelineOptions& o) {
     for (int i = 0; i < 3; ++i)
       require(std::isfinite((*o.buildVolume)[i]) && (*o.buildVolume)[i] > 0.0,
               "--build-volume needs three positive sizes X,Y,Z");
+  validateMillOptions(o.mill);
 }
 
 PreparedMesh prepareMesh(LoadedMesh loaded) {

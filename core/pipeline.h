@@ -11,7 +11,9 @@
 #include "core/mesh.h"
 #include "core/mesh_io.h"
 #include "core/mesh_topology.h"
+#include "core/mill.h"
 #include "core/parts.h"
+#include "core/process.h"
 #include "core/progress.h"
 
 #include <optional>
@@ -23,6 +25,9 @@ namespace parting {
 /// Every parameter of a run, with the paper's defaults (Sec 8.1). The CLI and
 /// the editor's panel edit this same struct.
 struct PipelineOptions {
+  Process process = Process::Surface;   ///< what the run fabricates (--process): parts only, or mill outputs
+  LengthUnit units = LengthUnit::Model; ///< unit label written into every output (--units); nothing is scaled
+  MillOptions mill;                     ///< --process mill: tool radius, stepover, feed, ... (core/mill.h)
   double gamma = 0.05;          ///< Sec 4.1: max projected area of an absorbed complement component, unit-cube units
   double lambda = 1000.0;       ///< Eq. 5: cost per label used
   int directions = 600;         ///< Sec 4: uniformly sampled directions (adaptive refinement adds a few more)
@@ -104,6 +109,7 @@ DeformedResult deformAndRemesh(const PreparedMesh& mesh, const std::vector<Candi
 
 /// Everything a full run produces.
 struct PipelineResult {
+  std::optional<MillResult> mill;   ///< --process mill: per part solid, height map, G-code, reach (runProcessStage)
   PipelineOptions options;
   std::vector<Vec3> directions;
   std::vector<CandidateSet> sets;
@@ -116,12 +122,19 @@ struct PipelineResult {
 PipelineResult runPipeline(const PreparedMesh& mesh, const UserConstraints& constraints,
                            const PipelineOptions& options, const Progress& progress = {});
 
+/// The process-specific stage after the parts are final (issue #5): for
+/// --process mill, fills result.mill (timed as stage "mill"); nothing for
+/// --process surface. runPipeline's callers run it before writing; the
+/// writer runs it itself when a mill result is missing.
+void runProcessStage(const PreparedMesh& mesh, PipelineResult& result, const Progress& progress = {});
+
 /// Throws InputError unless `dir` is absent, an empty directory, or an earlier
 /// parting output (has a parting-result result.json): the only things
 /// writeOutputDirectory will replace. Call it before long work to fail early.
 void checkOutputDirectoryReplaceable(const std::string& dir);
 
-/// Writes result.json, labels.txt, deformed.obj, part_NN.obj/.stl into `dir`,
+/// Writes result.json, labels.txt, deformed.obj, part_NN.obj/.stl, scene.glb
+/// and the process's files (core/mill_output.h) into `dir`,
 /// first into a sibling temporary directory that is renamed when complete.
 /// With `writeInputCopy`, also input.obj: the input as processed (for the
 /// built-in model, which has no file, so that `parting check` has an input).

@@ -30,6 +30,37 @@ Vec3 readVec3(const nlohmann::json& j, const std::string& source, const char* wh
   return {j[0].get<double>(), j[1].get<double>(), j[2].get<double>()};
 }
 
+nlohmann::json optionalLength(const std::optional<double>& v) { return v ? nlohmann::json(*v) : nlohmann::json(); }
+
+void readOptionalLength(const nlohmann::json& j, const char* key, std::optional<double>* value,
+                        const std::string& source) {
+  if (!j.contains(key) || j[key].is_null()) return;
+  double v = 0.0;
+  readField(j, key, &v, source);
+  *value = v;
+}
+
+// The mill parameters (core/mill.h); null = the default rule.
+nlohmann::json millToJson(const MillOptions& m) {
+  return {{"tool_radius", optionalLength(m.toolRadius)}, {"stepover", optionalLength(m.stepover)},
+          {"feed", m.feed},  {"base_thickness", optionalLength(m.baseThickness)},
+          {"pixel_size", optionalLength(m.pixelSize)}, {"max_pixels", m.maxPixels},
+          {"tolerance", optionalLength(m.tolerance)}};
+}
+
+MillOptions millFromJson(const nlohmann::json& j, const std::string& source) {
+  MillOptions m;
+  if (!j.is_object()) throw InputError(source, "session \"options.mill\" must be an object");
+  readOptionalLength(j, "tool_radius", &m.toolRadius, source);
+  readOptionalLength(j, "stepover", &m.stepover, source);
+  readField(j, "feed", &m.feed, source);
+  readOptionalLength(j, "base_thickness", &m.baseThickness, source);
+  readOptionalLength(j, "pixel_size", &m.pixelSize, source);
+  readField(j, "max_pixels", &m.maxPixels, source);
+  readOptionalLength(j, "tolerance", &m.tolerance, source);
+  return m;
+}
+
 }  // namespace
 
 nlohmann::json optionsToJson(const PipelineOptions& o) {
@@ -45,6 +76,9 @@ nlohmann::json optionsToJson(const PipelineOptions& o) {
                       {"deform", o.deform}};
   if (o.buildVolume) j["build_volume"] = {o.buildVolume->x(), o.buildVolume->y(), o.buildVolume->z()};
   else j["build_volume"] = nullptr;
+  j["process"] = processName(o.process);
+  j["units"] = unitName(o.units);
+  j["mill"] = millToJson(o.mill);
   return j;
 }
 
@@ -64,6 +98,21 @@ PipelineOptions optionsFromJson(const nlohmann::json& j, const std::string& sour
   if (j.contains("build_volume") && !j["build_volume"].is_null()) {
     o.buildVolume = readVec3(j["build_volume"], source, "options.build_volume");
   }
+  if (j.contains("process")) {
+    std::string name;
+    readField(j, "process", &name, source);
+    const std::optional<Process> p = parseProcess(name);
+    if (!p) throw InputError(source, "session options: unknown process \"" + name + "\"");
+    o.process = *p;
+  }
+  if (j.contains("units")) {
+    std::string name;
+    readField(j, "units", &name, source);
+    const std::optional<LengthUnit> u = parseUnit(name);
+    if (!u) throw InputError(source, "session options: unknown units \"" + name + "\"");
+    o.units = *u;
+  }
+  if (j.contains("mill") && !j["mill"].is_null()) o.mill = millFromJson(j["mill"], source);
   try {
     validatePipelineOptions(o);
   } catch (const InputError& e) {

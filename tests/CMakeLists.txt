@@ -42,3 +42,9 @@ endfunction()
 
 parting_add_test_dir(${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp "")
 parting_add_test_dir(${CMAKE_CURRENT_SOURCE_DIR}/slow/*.cpp slow)
+
+# test_mill decodes the 16-bit height maps with stb_image (an independent PNG reader).
+if(TARGET test_mill)
+  pkg_check_modules(STB_TESTS REQUIRED IMPORTED_TARGET stb)
+  target_link_libraries(test_mill PRIVATE PkgConfig::STB_TESTS)
+endif()

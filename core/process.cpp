@@ -1,0 +1,27 @@
+#include "core/process.h"
+
+namespace parting {
+
+const char* processName(Process p) {
+  switch (p) {
+    case Process::Surface: return "surface";
+    case Process::Mill: return "mill";
+  }
+  return "surface";
+}
+
+std::optional<Process> parseProcess(const std::string& name) {
+  if (name == "surface") return Process::Surface;
+  if (name == "mill") return Process::Mill;
+  return std::nullopt;
+}
+
+const char* unitName(LengthUnit u) { return u == LengthUnit::Millimetre ? "mm" : "model"; }
+
+std::optional<LengthUnit> parseUnit(const std::string& name) {
+  if (name == "mm") return LengthUnit::Millimetre;
+  if (name == "model" || name == "model-units") return LengthUnit::Model;
+  return std::nullopt;
+}
+
+}  // namespace parting

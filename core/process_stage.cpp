@@ -1,0 +1,25 @@
+// runProcessStage (core/pipeline.h): the outputs of the chosen process, made
+// from the final parts (the remeshed height fields of deformAndRemesh).
+#include "core/pipeline.h"
+
+#include <chrono>
+
+namespace parting {
+
+void runProcessStage(const PreparedMesh& mesh, PipelineResult& r, const Progress& progress) {
+  if (r.options.process != Process::Mill) return;
+  const auto start = std::chrono::steady_clock::now();
+  const DeformedResult& d = r.deformed;
+  std::vector<TriMesh> parts;
+  std::vector<Vec3> directions;
+  for (int id = 0; id < static_cast<int>(d.parts.size()); ++id) {
+    parts.push_back(extractPartMesh(d.deformed, d.deformedFacePart, id));
+    directions.push_back(d.parts[id].direction);
+  }
+  const auto box = boundingBox(mesh.loaded.mesh);
+  const MillSettings settings = resolveMillOptions(r.options.mill, (box[1] - box[0]).maxCoeff());
+  r.mill = millParts(parts, directions, settings, progress);
+  r.times.add("mill", std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+}
+
+}  // namespace parting
