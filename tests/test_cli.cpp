@@ -1,6 +1,7 @@
 // The `parting` executable as a user runs it: segment + check end to end, and
 // every kind of bad input ending in one clear line, a non-zero exit and no
 // output directory.
+#include "core/mesh_io.h"
 #include "tests/support.h"
 
 #include <gtest/gtest.h>
@@ -64,7 +65,15 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{"constraints", "ok.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n", "--constraints /nonexistent/c.json",
                 "c.json"},
         BadCase{"unknownflag", "ok.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n", "--frobnicate", "--frobnicate"},
-        BadCase{"lambda", "ok.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n", "--lambda nan", "--lambda"}),
+        BadCase{"lambda", "ok.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n", "--lambda nan", "--lambda"},
+        BadCase{"toolradius", "ok.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n", "--process mill --tool-radius -1",
+                "--tool-radius"},
+        BadCase{"toolradiusnan", "ok.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n", "--process mill --tool-radius nan",
+                "--tool-radius"},
+        BadCase{"stepover", "ok.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n", "--process mill --stepover 0", "--stepover"},
+        BadCase{"feed", "ok.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n", "--process mill --feed -5", "--feed"},
+        BadCase{"process", "ok.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n", "--process drill", "--process"},
+        BadCase{"units", "ok.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n", "--units furlong", "--units"}),
     [](const auto& info) { return info.param.name; });
 
 TEST(Cli, SegmentThenCheckOnARealMesh) {
@@ -86,6 +95,63 @@ TEST(Cli, SegmentThenCheckOnARealMesh) {
   EXPECT_GE(parts, 2);
   EXPECT_LE(parts, 10);
   EXPECT_LT(result.at("totals").at("hausdorff").get<double>(), 0.05);
+}
+
+// --process mill end to end on a real mesh: every listed file exists, each
+// solid passed its check at write time and again in `parting check` (which
+// segment runs), the G-code is gouge-free there, and scene.glb opens.
+TEST(Cli, MillProcessOnARealMesh) {
+  const auto mesh = test::sharedMesh("spot.ply");
+  if (!mesh) GTEST_SKIP() << "../shared/meshes/spot.ply not present";
+  const std::string dir = test::scratchDir("cli_mill");
+  std::string output;
+  const int rc = test::runCommand(exe() + " segment '" + *mesh + "' -o '" + dir +
+                                      "/out' --directions 200 --restarts 2 --process mill --units mm --tool-radius 0.03",
+                                  &output);
+  ASSERT_EQ(rc, 0) << output;
+  EXPECT_NE(output.find("unreachable"), std::string::npos) << output;
+  std::ifstream in(dir + "/out/result.json");
+  const nlohmann::json result = nlohmann::json::parse(in);
+  EXPECT_EQ(result["process"], "mill");
+  EXPECT_EQ(result["length_unit"], "mm");
+  EXPECT_TRUE(result["timings"].contains("mill"));
+  EXPECT_DOUBLE_EQ(result["mill"]["tool_radius"].get<double>(), 0.03);
+  // scene.glb holds every part and every solid (read back with core's glTF reader).
+  int sceneFaces = 0;
+  for (const auto& part : result["parts"]) {
+    sceneFaces += part["faces"].get<int>();
+    sceneFaces += parting::readTriangles(dir + "/out/" + part["mill"]["solid_obj"].get<std::string>()).numFaces();
+  }
+  EXPECT_EQ(parting::readTriangles(dir + "/out/scene.glb").numFaces(), sceneFaces);
+  EXPECT_TRUE(fs::exists(dir + "/out/unreachable.json"));
+  for (const auto& part : result["parts"]) {
+    const auto& mill = part["mill"];
+    for (const char* key : {"solid", "solid_obj", "gcode", "heightmap", "heightmap_json"})
+      EXPECT_TRUE(fs::exists(dir + "/out/" + mill[key].get<std::string>())) << key;
+    EXPECT_TRUE(mill["solid_check"]["ok"].get<bool>()) << mill["solid_check"]["problem"];
+    EXPECT_GE(mill["unreachable_fraction"].get<double>(), 0.0);
+    EXPECT_LE(mill["unreachable_fraction"].get<double>(), 1.0);
+    std::ifstream g(dir + "/out/" + mill["gcode"].get<std::string>());
+    std::string first;
+    std::getline(g, first);
+    EXPECT_EQ(first.rfind("; parting mill", 0), 0u) << first;
+  }
+  ASSERT_EQ(test::runCommand(exe() + " check '" + *mesh + "' '" + dir + "/out' --json > '" + dir + "/check.json'"), 0);
+  std::ifstream c(dir + "/check.json");
+  const nlohmann::json check = nlohmann::json::parse(c);
+  int millItems = 0;
+  for (const auto& part : check["parts"])
+    for (const auto& item : part["items"])
+      if (item["name"] == "solid" || item["name"] == "gcode") {
+        ++millItems;
+        EXPECT_TRUE(item["ok"].get<bool>()) << item;
+      }
+  EXPECT_EQ(millItems, 2 * static_cast<int>(result["parts"].size()));
+
+  // Tampering with a G-code file (the tool plunged 1 unit into the part) is caught.
+  const std::string gcode = dir + "/out/" + result["parts"][0]["mill"]["gcode"].get<std::string>();
+  std::ofstream(gcode, std::ios::app) << "G1 X0.2 Y0.2 Z-1\n";
+  EXPECT_EQ(test::runCommand(exe() + " check '" + *mesh + "' '" + dir + "/out' > /dev/null"), 1);
 }
 
 TEST(Cli, CheckRejectsATamperedOutput) {
