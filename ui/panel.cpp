@@ -3,6 +3,7 @@
 #include <imgui.h>
 #include <imgui_stdlib.h>
 
+#include <cmath>
 #include <cstdio>
 
 namespace parting {
@@ -27,6 +28,8 @@ void trackEdit(EditorState& s, const char* what) {
   if (ImGui::IsItemActivated()) s.optionsAtActivation = s.options;
   if (ImGui::IsItemDeactivatedAfterEdit()) commitOptionsChange(s, s.optionsAtActivation, what);
 }
+
+void processSection(EditorState& s);
 
 void parameterSection(EditorState& s) {
   if (!ImGui::CollapsingHeader("Parameters", ImGuiTreeNodeFlags_DefaultOpen)) return;
@@ -62,6 +65,41 @@ void parameterSection(EditorState& s) {
   if (o.arapIterations < 0) o.arapIterations = 0;
   if (o.gamma < 0) o.gamma = 0;
   if (o.lambda < 0) o.lambda = 0;
+  processSection(s);
+}
+
+// Issue #5: the process the export fabricates (the segmentation does not
+// depend on it, so changing it re-plans nothing). Lengths are model units;
+// 0 in a length field means the default rule of core/mill.h.
+void processSection(EditorState& s) {
+  PipelineOptions& o = s.options;
+  const PipelineOptions before = o;
+  int process = o.process == Process::Mill ? 1 : 0;
+  const char* processes[] = {"surface (parts only)", "mill (3-axis)"};
+  if (ImGui::Combo("process", &process, processes, 2)) {
+    o.process = process == 1 ? Process::Mill : Process::Surface;
+    commitOptionsChange(s, before, "process");
+  }
+  int unit = o.units == LengthUnit::Millimetre ? 1 : 0;
+  const char* units[] = {"model units", "mm"};
+  if (ImGui::Combo("units", &unit, units, 2)) {
+    o.units = unit == 1 ? LengthUnit::Millimetre : LengthUnit::Model;
+    commitOptionsChange(s, before, "units");
+  }
+  if (o.process != Process::Mill) return;
+  const auto length = [&](const char* label, std::optional<double>& value) {
+    double v = value.value_or(0.0);
+    ImGui::InputDouble(label, &v, 0.0, 0.0, "%.4g");
+    value = v > 0.0 && std::isfinite(v) ? std::optional<double>(v) : std::nullopt;
+    trackEdit(s, label);
+  };
+  length("tool radius (0 = auto)", o.mill.toolRadius);
+  length("stepover (0 = auto)", o.mill.stepover);
+  ImGui::InputDouble("feed (per min)", &o.mill.feed, 0.0, 0.0, "%.4g");
+  trackEdit(s, "feed");
+  if (!(o.mill.feed > 0.0) || !std::isfinite(o.mill.feed)) o.mill.feed = 1000.0;
+  if (o.mill.toolRadius && o.mill.stepover && *o.mill.stepover > 2.0 * *o.mill.toolRadius)
+    o.mill.stepover = 2.0 * *o.mill.toolRadius;
 }
 
 void runSection(EditorState& s) {
