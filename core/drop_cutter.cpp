@@ -36,6 +36,38 @@ double onEdge(const Vec3& a, const Vec3& b, double x, double y, double r) {
   return t >= 0.0 && t <= 1.0 ? a.z() + s : kNone;
 }
 
+// Closest point on triangle abc to p (Ericson, Real-Time Collision Detection 5.1.5).
+Vec3 closestOnTriangle(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c) {
+  const Vec3 ab = b - a, ac = c - a, ap = p - a;
+  const double d1 = ab.dot(ap), d2 = ac.dot(ap);
+  if (d1 <= 0 && d2 <= 0) return a;
+  const Vec3 bp = p - b;
+  const double d3 = ab.dot(bp), d4 = ac.dot(bp);
+  if (d3 >= 0 && d4 <= d3) return b;
+  const double vc = d1 * d4 - d3 * d2;
+  if (vc <= 0 && d1 >= 0 && d3 <= 0) return a + d1 / (d1 - d3) * ab;
+  const Vec3 cp = p - c;
+  const double d5 = ab.dot(cp), d6 = ac.dot(cp);
+  if (d6 >= 0 && d5 <= d6) return c;
+  const double vb = d5 * d2 - d1 * d6;
+  if (vb <= 0 && d2 >= 0 && d6 <= 0) return a + d2 / (d2 - d6) * ac;
+  const double va = d3 * d6 - d5 * d4;
+  if (va <= 0 && (d4 - d3) >= 0 && (d5 - d6) >= 0) return b + (d4 - d3) / ((d4 - d3) + (d5 - d6)) * (c - b);
+  const double denom = 1.0 / (va + vb + vc);
+  return a + ab * (vb * denom) + ac * (vc * denom);
+}
+
+// Whether the vertical ray up from p meets triangle abc (p's xy in the
+// triangle's projection, the triangle's height there at or above p). Faces
+// with no projected area are left to their neighbours.
+bool rayUpMeets(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c) {
+  const Vec2 e1 = (b - a).head<2>(), e2 = (c - a).head<2>(), q = p.head<2>() - a.head<2>();
+  const double det = e1.x() * e2.y() - e1.y() * e2.x();
+  if (!(std::abs(det) > 0.0)) return false;
+  const double s = (q.x() * e2.y() - q.y() * e2.x()) / det, t = (e1.x() * q.y() - e1.y() * q.x()) / det;
+  return s >= 0.0 && t >= 0.0 && s + t <= 1.0 && a.z() + s * (b.z() - a.z()) + t * (c.z() - a.z()) >= p.z();
+}
+
 }  // namespace
 
 DropCutter::DropCutter(const TriMesh& surface, double radius) : mesh_(surface), radius_(radius) {
@@ -110,13 +142,40 @@ double DropCutter::centreHeightOnTriangle(int f, double x, double y) const {
   return best;
 }
 
+int DropCutter::cellAt(double x, double y) const {
+  if (cellFaces_.empty()) return -1;
+  const double fx = std::floor((x - lo_.x()) / cellSize_), fy = std::floor((y - lo_.y()) / cellSize_);
+  if (!(fx >= 0.0 && fy >= 0.0 && fx < nx_ && fy < ny_)) return -1;
+  return cell(static_cast<int>(fx), static_cast<int>(fy));
+}
+
+double DropCutter::intrusion(const Vec3& tip) const {
+  const int c = cellAt(tip.x(), tip.y());
+  if (c < 0) return -radius_;
+  // The cell holds every face within the radius horizontally, so every face
+  // closer than the radius and every face above the centre.
+  const Vec3 centre = tip + Vec3(0.0, 0.0, radius_);
+  double d2 = radius_ * radius_;
+  bool under = false;
+  for (int k = cellStart_[c]; k < cellStart_[c + 1]; ++k) {
+    const Face& t = mesh_.F[cellFaces_[k]];
+    const Vec3 &a = mesh_.V[t[0]], &b = mesh_.V[t[1]], &q = mesh_.V[t[2]];
+    const Vec3 lo = a.cwiseMin(b).cwiseMin(q), hi = a.cwiseMax(b).cwiseMax(q);
+    if (centre.x() < lo.x() || centre.x() > hi.x() || centre.y() < lo.y() || centre.y() > hi.y()) {
+      // Not over or under the face: it only counts when closer than the best so far (its box is the first test).
+      if ((centre.cwiseMax(lo).cwiseMin(hi) - centre).squaredNorm() >= d2) continue;
+    } else {
+      under = under || rayUpMeets(centre, a, b, q);
+    }
+    d2 = std::min(d2, (closestOnTriangle(centre, a, b, q) - centre).squaredNorm());
+  }
+  return under ? radius_ : radius_ - std::sqrt(d2);
+}
+
 double DropCutter::tipHeight(double x, double y) const {
-  if (cellFaces_.empty()) return kNone;
-  const int i = static_cast<int>(std::floor((x - lo_.x()) / cellSize_));
-  const int j = static_cast<int>(std::floor((y - lo_.y()) / cellSize_));
-  if (i < 0 || j < 0 || i >= nx_ || j >= ny_) return kNone;
+  const int c = cellAt(x, y);
+  if (c < 0) return kNone;
   double best = kNone;
-  const int c = cell(i, j);
   for (int k = cellStart_[c]; k < cellStart_[c + 1]; ++k)
     best = std::max(best, centreHeightOnTriangle(cellFaces_[k], x, y));
   return best == kNone ? kNone : best - radius_;

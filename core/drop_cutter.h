@@ -29,11 +29,20 @@ class DropCutter {
   /// the radius horizontally.
   double tipHeight(double x, double y) const;
 
+  /// How deep the ball with its tip at `tip` is in the surface, as `parting
+  /// check` measures it (core/mill_check.h maxBallPenetration): the radius
+  /// minus the distance from the ball's centre to the nearest triangle, or the
+  /// radius when the centre is under a triangle (the vertical ray up from it
+  /// meets one). Exact where > 0; <= 0 (not the distance) where the ball is
+  /// clear. Thread-safe.
+  double intrusion(const Vec3& tip) const;
+
   double radius() const { return radius_; }
 
  private:
   double centreHeightOnTriangle(int f, double x, double y) const;
   int cell(int i, int j) const { return j * nx_ + i; }
+  int cellAt(double x, double y) const;  ///< -1 outside the grid
 
   const TriMesh& mesh_;
   double radius_;

@@ -78,6 +78,44 @@ std::vector<Sample> simplify(const std::vector<Sample>& s, double tol) {
   return out;
 }
 
+// Whether the ball stays within `margin` of the surface along the straight
+// move s -> e, by the measure and at the points of `parting check`
+// (core/mill_check.cpp: DropCutter::intrusion every radius / 16 along the 3D
+// move) and at the midpoints between them. The ends are not looked at.
+bool staysClear(const DropCutter& cutter, const Sample& s, const Sample& e, double margin) {
+  const Vec3 a(s.p.x(), s.p.y(), s.z), b(e.p.x(), e.p.y(), e.z);
+  const double spacing = cutter.radius() * kGougeCheckSpacing;
+  const int n = 2 * std::max(1, static_cast<int>(std::ceil((b - a).norm() / spacing)));
+  for (int k = 1; k < n; ++k)
+    if (cutter.intrusion(a + (b - a) * (static_cast<double>(k) / n)) > margin) return false;
+  return true;
+}
+
+// Gouge-freedom by construction: every move of `s` that the ball would cut
+// into the surface along by more than tol/2 (staysClear) is split in two at
+// its middle, raised to the exact height there, and the halves are checked
+// again -- down to 1/1024 of the sample step, and not where an end itself
+// intrudes (a face over the resting ball: splitting cannot help).
+std::vector<Sample> clearOfSurface(const DropCutter& cutter, const std::vector<Sample>& s, const ToolpathOptions& o) {
+  const double margin = 0.5 * o.tolerance, minLength = o.sampleStep / 1024.0;
+  const auto clearEnd = [&](const Sample& q) { return cutter.intrusion(Vec3(q.p.x(), q.p.y(), q.z)) <= margin; };
+  std::vector<Sample> out = {s.front()};
+  const auto split = [&](auto&& self, const Sample& a, const Sample& b, int depth) -> void {
+    if (depth < 24 && (b.p - a.p).norm() > minLength && !staysClear(cutter, a, b, margin)) {
+      const Vec2 m = 0.5 * (a.p + b.p);
+      const Sample mid{m, tipAt(cutter, m, o.floorZ)};
+      if (clearEnd(mid)) {
+        self(self, a, mid, depth + 1);
+        self(self, mid, b, depth + 1);
+        return;
+      }
+    }
+    out.push_back(b);
+  };
+  for (size_t i = 1; i < s.size(); ++i) split(split, s[i - 1], s[i], 0);
+  return out;
+}
+
 }  // namespace
 
 std::vector<Vec3> rasterToolpath(const DropCutter& cutter, const ToolpathOptions& o, const Progress& progress) {
@@ -93,7 +131,7 @@ std::vector<Vec3> rasterToolpath(const DropCutter& cutter, const ToolpathOptions
     const int l = k / 2;
     pieces[k] = k % 2 == 0 ? sampleMove(cutter, lineStart(l), lineEnd(l), o)
                            : sampleMove(cutter, lineEnd(l), lineStart(l + 1), o);
-    pieces[k] = simplify(pieces[k], o.tolerance);
+    pieces[k] = clearOfSurface(cutter, simplify(pieces[k], o.tolerance), o);
     progress.report("mill: toolpath", double(++done) / (2 * lines - 1));
   });
   std::vector<Vec3> path;

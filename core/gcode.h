@@ -4,8 +4,11 @@
 // (core/drop_cutter.h) of every point -- never below the surface -- or at
 // the floor (the stock's base plane) where the ball misses the part. The
 // straight moves between sampled points are refined where the exact height
-// between them rises above the move, so the linear moves of the G-code stay
-// within `tolerance` of the exact drop-cutter heights.
+// between them rises above the move, and merged where they stay close to it;
+// then every move is checked as `parting check` checks it (the ball's
+// intrusion into the surface, DropCutter::intrusion, at the checker's points
+// along the move and between them) and split, its middle raised to the exact
+// height, until the ball stays within tolerance / 2 of the surface.
 #pragma once
 
 #include "core/drop_cutter.h"
@@ -16,10 +19,15 @@
 
 namespace parting {
 
+/// `parting check` (core/mill_check.h) samples every G-code move every
+/// kGougeCheckSpacing x the tool radius; the toolpath is verified at those
+/// points and the ones between them.
+constexpr double kGougeCheckSpacing = 1.0 / 16.0;
+
 struct ToolpathOptions {
   double stepover = 0.0;     ///< distance between raster lines (> 0), model units
   double sampleStep = 0.0;   ///< spacing of the drop-cutter samples along a line (> 0), model units
-  double tolerance = 0.0;    ///< how far a straight move may run below the exact tip heights (> 0)
+  double tolerance = 0.0;    ///< how deep the ball may go into the surface, as `parting check` measures it (> 0)
   double floorZ = 0.0;       ///< lowest tip height (the stock's base plane)
   Vec2 min = Vec2::Zero();   ///< raster region in the frame: the footprint's box grown by the radius
   Vec2 max = Vec2::Zero();

@@ -105,7 +105,7 @@ CheckItem checkGcodeFile(const fs::path& path, const TriMesh& partInFrame, doubl
     for (size_t i = 1; i < moves.size(); ++i) fromSafe.push_back(moves[i]);
     if (fromSafe.empty()) return failedItem("gcode", path.filename().string() + ": no moves");
     double lowest = 0.0;
-    const double depth = maxBallPenetration(fromSafe, partInFrame, radius, radius / 16.0, &lowest);
+    const double depth = maxBallPenetration(fromSafe, partInFrame, radius, radius * kGougeCheckSpacing, &lowest);
     const std::string detail = std::to_string(fromSafe.size()) + " moves; deepest ball intrusion " + fmt(depth) +
                                " (tolerance " + fmt(tolerance) + "), lowest tip " + fmt(lowest);
     if (depth > tolerance) return failedItem("gcode", path.filename().string() + ": gouges: " + detail);

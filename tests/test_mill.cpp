@@ -7,6 +7,7 @@
 #include "core/gcode.h"
 #include "core/height_map.h"
 #include "core/mill.h"
+#include "core/mill_check.h"
 #include "core/mill_stock.h"
 #include "core/png16.h"
 #include "core/reachability.h"
@@ -342,6 +343,57 @@ TEST(MillPart, GcodeNeverGougesAndStaysAboveTheBase) {
   // core's parser reads the same moves.
   const std::vector<GcodeMove> moves = parseGcodeMoves(text, "test");
   EXPECT_EQ(moves.size(), path.size() + 1);
+}
+
+TEST(MillPart, SteepShouldersBetweenSamplesDoNotGouge) {
+  // A mesa whose flank steepens on the way down (a shoulder at 72..78
+  // degrees, then 87 degrees to the base, as on spot's first part): rolling
+  // off it, the drop-cutter height within one sample interval is a hump above
+  // the chord followed by a drop below it, so the chord can meet the exact
+  // height at the interval's midpoint while the ball cuts into the shoulder.
+  // Turned about z so that each raster line crosses the flank at another
+  // phase of the samples; several shoulder heights, angles and turns (the old
+  // midpoint test let 9 of these 18 through with intrusions up to 1.7 x the
+  // tolerance). Radius, stepover, sample step and tolerance as --process mill
+  // resolves them; the G-code is judged as `parting check` judges it.
+  const double r = 0.03, base = r, top = 0.15;
+  const MillSettings ms = settingsFor(r);
+  for (const double mid : {0.09, 0.1, 0.11})
+    for (const double shoulderAngle : {72.0, 75.0, 78.0})
+      for (const double turn : {0.2, 0.28}) {
+        const double shoulder = 1.0 / std::tan(shoulderAngle * M_PI / 180), steep = 1.0 / std::tan(87.0 * M_PI / 180);
+        const double x1 = 0.2, x2 = x1 + (top - mid) * shoulder, x3 = x2 + (mid - base) * steep;
+        TriMesh mesa = extrudeProfile({Vec2(-x3 - 0.1, base), Vec2(-x3, base), Vec2(-x2, mid), Vec2(-x1, top),
+                                       Vec2(x1, top), Vec2(x2, mid), Vec2(x3, base), Vec2(x3 + 0.1, base)},
+                                      1.0, 4);
+        const double c = std::cos(turn), s = std::sin(turn);
+        for (Vec3& p : mesa.V) p = Vec3(c * p.x() - s * p.y(), s * p.x() + c * p.y(), p.z());
+        Vec2 lo(INFINITY, INFINITY), hi(-INFINITY, -INFINITY);
+        for (const Vec3& p : mesa.V) lo = lo.cwiseMin(p.head<2>()), hi = hi.cwiseMax(p.head<2>());
+        ToolpathOptions o;
+        o.stepover = ms.stepover;
+        o.sampleStep = ms.sampleStep;
+        o.tolerance = ms.tolerance;
+        o.floorZ = 0.0;
+        o.min = lo - Vec2::Constant(1.05 * r);
+        o.max = hi + Vec2::Constant(1.05 * r);
+        const DropCutter cutter(mesa, r);
+        GcodeHeader h;
+        h.title = "mesa";
+        h.toolRadius = r, h.stepover = o.stepover, h.feed = 1000, h.plungeFeed = 300, h.safeZ = top + 2 * r;
+        std::vector<GcodeMove> moves = parseGcodeMoves(writeGcode(rasterToolpath(cutter, o), h), "mesa");
+        moves.erase(moves.begin());  // from wherever the machine is to the safe height
+        double lowest = 0.0;
+        const double depth = maxBallPenetration(moves, mesa, r, r * kGougeCheckSpacing, &lowest);
+        const std::string what = "shoulder at z " + std::to_string(mid) + ", " + std::to_string(shoulderAngle) +
+                                 " degrees, turned " + std::to_string(turn) + ": " + std::to_string(moves.size()) +
+                                 " moves";
+        EXPECT_LE(depth, o.tolerance) << what;
+        EXPECT_GE(lowest, -1e-6) << what;
+        // Without a flood of moves: fewer moves than raw samples (width / sample step a line).
+        const double lines = (o.max.y() - o.min.y()) / o.stepover + 1;
+        EXPECT_LT(static_cast<double>(moves.size()), lines * (o.max.x() - o.min.x()) / o.sampleStep) << what;
+      }
 }
 
 TEST(MillPart, RejectsAbsurdParameters) {
