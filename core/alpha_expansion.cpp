@@ -31,6 +31,7 @@
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
+#include <limits>
 #include <cmath>
 #include <atomic>
 #include <exception>
@@ -797,25 +798,65 @@ struct AlphaExpansionSolver::Impl {
     return true;
   }
 
+  /// The labels of the faces next to beta's faces, ascending, without beta.
+  std::vector<int> neighbourLabels(int beta) const {
+    std::vector<int> near;
+    const ModelLabel& B = model->labels[beta];
+    for (int i = 0; i < B.size; ++i) {
+      const int f = B.faces[i];
+      if (labels[f] != beta) continue;
+      for (int k = model->adjOffset[f]; k < model->adjOffset[f + 1]; ++k) {
+        const int l = labels[other(model->edges[model->adjEdge[k]], f)];
+        if (l != beta) near.push_back(l);
+      }
+    }
+    std::sort(near.begin(), near.end());
+    near.erase(std::unique(near.begin(), near.end()), near.end());
+    return near;
+  }
+
+  /// Can every face of beta take one of the `near` labels? If not, emptying
+  /// beta needs a label not in use, whose cost cancels what removing beta
+  /// saves; such trials are skipped (scorpion: most of its small labels).
+  bool coverable(int beta, const std::vector<int>& near) const {
+    const ModelLabel& B = model->labels[beta];
+    for (int i = 0; i < B.size; ++i) {
+      const int f = B.faces[i];
+      if (labels[f] != beta) continue;
+      bool ok = false;
+      for (auto it = near.begin(); it != near.end() && !ok; ++it) {
+        const ModelLabel& L = model->labels[*it];
+        const int e = entryOf(L, f);
+        ok = e >= 0 && LabelingModel::entryAllowed(L.flags[e], mask[f]);
+      }
+      if (!ok) return false;
+    }
+    return true;
+  }
+
+  static constexpr int kTrialCycles = 3;  // passes over the neighbouring labels per removal trial
+
   /// One label-removal move: empty `beta`, let expansions (without beta)
   /// settle, keep the result if the energy fell, else restore.
   bool tryRemoveLabel(int beta, const Progress& progress) {
     const std::vector<int> saved = labels;
     const Energy before = energy;
+    const std::vector<int> near = neighbourLabels(beta);
+    if (!coverable(beta, near)) return false;  // a face would need a new label: the move cannot win
     ++stepIndex;
     disabled[beta] = 1;
     ++stats.labelRemovalsTried;
     bool better = false;
     try {
       if (evacuate(beta)) {
-        // Only the labels in use compete for beta's faces: a trial must stay
-        // cheap (a full pass visits every label), and a label that is not in
-        // use would have to pay its cost anyway. The final pass in
-        // removeLabels() brings every label back in.
-        const std::vector<int> inUse = used;
-        for (int cycle = 0; cycle < options.maxCycles; ++cycle) {
+        // Only the labels next to beta's region compete for its faces: a
+        // trial must cost a few expansions, not a pass over every label (or
+        // every label in use: scorpion has 73), and a label not in use would
+        // have to pay its cost anyway. The final pass in removeLabels() brings
+        // every label back in.
+        for (int cycle = 0; cycle < kTrialCycles; ++cycle) {
           bool improved = false;
-          for (const int alpha : inUse) {
+          for (const int alpha : near) {
             progress.checkCancel();
             ExpansionStep r;
             tryExpansion(alpha, r);
@@ -845,9 +886,10 @@ struct AlphaExpansionSolver::Impl {
   /// removes none. An expansion lowers a label's cost only when all of its
   /// faces switch to one alpha; a label whose faces would go to several
   /// neighbours survives every expansion. This move tests exactly that.
-  int removeLabels(const Progress& progress) {
+  int removeLabels(const Progress& progress, int64_t maxExpansions) {
     if (!initialized) initialize(1, StartLabeling::kSeamFreeFirst);
     const int64_t before = stats.labelRemovals;
+    const int64_t stop = maxExpansions < 0 ? std::numeric_limits<int64_t>::max() : stats.expansionsRun + maxExpansions;
     bool any = false;
     for (int pass = 0; pass < 4; ++pass) {
       std::vector<int> candidates = used;
@@ -855,7 +897,8 @@ struct AlphaExpansionSolver::Impl {
                 [&](int a, int b) { return count[a] != count[b] ? count[a] < count[b] : a < b; });
       bool removed = false;
       for (const int beta : candidates)
-        if (count[beta] > 0 && used.size() > 1) removed = tryRemoveLabel(beta, progress) || removed;
+        if (count[beta] > 0 && used.size() > 1 && stats.expansionsRun < stop)
+          removed = tryRemoveLabel(beta, progress) || removed;
       any = any || removed;
       if (!removed) break;
     }
@@ -914,7 +957,9 @@ void AlphaExpansionSolver::setLabeling(const std::vector<int>& labels, uint64_t 
 
 ExpansionStep AlphaExpansionSolver::step() { return impl_->step(); }
 void AlphaExpansionSolver::run(const Progress& progress) { impl_->run(progress); }
-int AlphaExpansionSolver::removeLabels(const Progress& progress) { return impl_->removeLabels(progress); }
+int AlphaExpansionSolver::removeLabels(const Progress& progress, int64_t maxExpansions) {
+  return impl_->removeLabels(progress, maxExpansions);
+}
 
 void AlphaExpansionSolver::setConstraints(const UserConstraints& constraints) {
   Impl& s = *impl_;
@@ -996,7 +1041,9 @@ SegmentResult segment(const std::shared_ptr<const AlphaExpansionSolver::Model>& 
   AlphaExpansionSolver solver(model, options.expansion);
   solver.setLabeling(results[best].labels, splitmix64(options.seed + splitmix64(static_cast<uint64_t>(best) + 1)));
   solver.run(progress);
-  solver.removeLabels(progress);
+  // At most as many expansions again as the winning search ran: removal
+  // trials next to hard terms cut whole large sets (scorpion: 85 s unbounded).
+  solver.removeLabels(progress, std::max<int64_t>(256, results[best].stats.expansionsRun));
   ExpansionStats stats = results[best].stats;
   stats.labelRemovalsTried = solver.stats().labelRemovalsTried;
   stats.labelRemovals = solver.stats().labelRemovals;

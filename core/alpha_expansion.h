@@ -140,13 +140,14 @@ class AlphaExpansionSolver {
   /// Runs steps until converged or maxCycles; throws Cancelled if progress is cancelled.
   void run(const Progress& progress = {});
   /// Label-removal moves: for each label in use, smallest first, move its
-  /// faces to neighbouring labels, let the labels in use re-expand, and keep
+  /// faces to neighbouring labels, let those labels re-expand, and keep
   /// the result if the energy fell, else restore; repeated while a pass
   /// removes one, then a full run. An expansion drops a label only when all of
   /// its faces switch to one alpha, so a label whose faces would go to several
   /// neighbours survives every expansion; this move tests exactly that.
-  /// Returns the labels removed. Never raises the energy.
-  int removeLabels(const Progress& progress = {});
+  /// Stops starting trials once `maxExpansions` expansions have run in them
+  /// (< 0: no limit). Returns the labels removed. Never raises the energy.
+  int removeLabels(const Progress& progress = {}, int64_t maxExpansions = -1);
 
   /// Incremental edits (Sec 5.3): the energy changes, the labeling is kept and
   /// later steps continue from it. Marks every label for re-examination.
@@ -179,7 +180,8 @@ struct SegmentOptions {
   uint64_t seed = 1;     ///< restart r uses its own stream derived from (seed, r)
   int threads = 0;       ///< restarts run in parallel; 0 = all cores
   bool removeLabels = true;  ///< label-removal moves (AlphaExpansionSolver::removeLabels) on the best restart.
-                             ///< 200 directions: spot, bimba, nefertiti one label fewer, fertility 22 -> 16
+                             ///< with a budget of as many expansions again as the search ran (200 directions:
+                             ///< fertility 22 -> 20 labels, scorpion 73 -> 69; unbounded 22 -> 16 at 2.5x the time)
 };
 
 struct SegmentResult {

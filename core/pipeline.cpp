@@ -440,7 +440,7 @@ void repairFailingParts(const PreparedMesh& mesh, const UserConstraints& constra
       AlphaExpansionSolver solver(problem);
       solver.setLabeling(relabelRemoved(mesh.topology, sets, r.segmentation.labels), options.seed + round);
       solver.run(progress);
-      solver.removeLabels(progress);
+      solver.removeLabels(progress, std::max<int64_t>(256, solver.stats().expansionsRun));
       next = {solver.labels(), solver.energy(), 0, solver.stats()};
       if (next.energy.hard > 0) {  // stuck from this start: search afresh on the smaller sets
         SegmentOptions sopt;
