@@ -36,8 +36,21 @@ double onEdge(const Vec3& a, const Vec3& b, double x, double y, double r) {
   return t >= 0.0 && t <= 1.0 ? a.z() + s : kNone;
 }
 
-// Closest point on triangle abc to p (Ericson, Real-Time Collision Detection 5.1.5).
-Vec3 closestOnTriangle(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c) {
+// Whether the vertical ray up from p meets triangle abc (p's xy in the
+// triangle's projection, the triangle's height there at or above p). Faces
+// with no projected area are left to their neighbours.
+bool rayUpMeets(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c) {
+  const Vec2 e1 = (b - a).head<2>(), e2 = (c - a).head<2>(), q = p.head<2>() - a.head<2>();
+  const double det = e1.x() * e2.y() - e1.y() * e2.x();
+  if (!(std::abs(det) > 0.0)) return false;
+  const double s = (q.x() * e2.y() - q.y() * e2.x()) / det, t = (e1.x() * q.y() - e1.y() * q.x()) / det;
+  return s >= 0.0 && t >= 0.0 && s + t <= 1.0 && a.z() + s * (b.z() - a.z()) + t * (c.z() - a.z()) >= p.z();
+}
+
+}  // namespace
+
+// Region tests on the barycentric signs (Ericson, Real-Time Collision Detection 5.1.5).
+Vec3 closestPointOnTriangle(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c) {
   const Vec3 ab = b - a, ac = c - a, ap = p - a;
   const double d1 = ab.dot(ap), d2 = ac.dot(ap);
   if (d1 <= 0 && d2 <= 0) return a;
@@ -56,19 +69,6 @@ Vec3 closestOnTriangle(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& 
   const double denom = 1.0 / (va + vb + vc);
   return a + ab * (vb * denom) + ac * (vc * denom);
 }
-
-// Whether the vertical ray up from p meets triangle abc (p's xy in the
-// triangle's projection, the triangle's height there at or above p). Faces
-// with no projected area are left to their neighbours.
-bool rayUpMeets(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c) {
-  const Vec2 e1 = (b - a).head<2>(), e2 = (c - a).head<2>(), q = p.head<2>() - a.head<2>();
-  const double det = e1.x() * e2.y() - e1.y() * e2.x();
-  if (!(std::abs(det) > 0.0)) return false;
-  const double s = (q.x() * e2.y() - q.y() * e2.x()) / det, t = (e1.x() * q.y() - e1.y() * q.x()) / det;
-  return s >= 0.0 && t >= 0.0 && s + t <= 1.0 && a.z() + s * (b.z() - a.z()) + t * (c.z() - a.z()) >= p.z();
-}
-
-}  // namespace
 
 DropCutter::DropCutter(const TriMesh& surface, double radius) : mesh_(surface), radius_(radius) {
   const int nf = surface.numFaces();
@@ -167,7 +167,7 @@ double DropCutter::intrusion(const Vec3& tip) const {
     } else {
       under = under || rayUpMeets(centre, a, b, q);
     }
-    d2 = std::min(d2, (closestOnTriangle(centre, a, b, q) - centre).squaredNorm());
+    d2 = std::min(d2, (closestPointOnTriangle(centre, a, b, q) - centre).squaredNorm());
   }
   return under ? radius_ : radius_ - std::sqrt(d2);
 }

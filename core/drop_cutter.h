@@ -18,6 +18,9 @@
 
 namespace parting {
 
+/// The point of triangle abc closest to p.
+Vec3 closestPointOnTriangle(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c);
+
 class DropCutter {
  public:
   /// `surface` in its frame (z up), `radius` > 0 the ball's radius. The

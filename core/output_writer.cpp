@@ -158,7 +158,7 @@ void writeFiles(const fs::path& dir, const PreparedMesh& mesh, const PipelineRes
   for (int p : inputTriangleParts(mesh, d.facePart)) labels << p << '\n';
   writeTextFile((dir / "labels.txt").string(), labels.str());
 
-  const double hausdorff = hausdorffDistance(d.deformed, mesh.loaded.mesh, 100000) /
+  const double hausdorff = hausdorffDistance(d.deformed, mesh.loaded.mesh, CheckOptions{}.hausdorffSamples) /
                            std::max(1e-300, boundingBoxDiagonal(mesh.loaded.mesh));
   json timings = json::object();
   for (const auto& [name, seconds] : full->times.stages)  // stages that ran more than once (repair) add up

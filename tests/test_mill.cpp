@@ -59,27 +59,6 @@ double unreachableAreaIn(const TriMesh& m, const Reachability& r, double y0, dou
   return area;
 }
 
-// Closest point on triangle abc to p (Ericson, Real-Time Collision Detection 5.1.5).
-Vec3 closestOnTriangle(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c) {
-  const Vec3 ab = b - a, ac = c - a, ap = p - a;
-  const double d1 = ab.dot(ap), d2 = ac.dot(ap);
-  if (d1 <= 0 && d2 <= 0) return a;
-  const Vec3 bp = p - b;
-  const double d3 = ab.dot(bp), d4 = ac.dot(bp);
-  if (d3 >= 0 && d4 <= d3) return b;
-  const double vc = d1 * d4 - d3 * d2;
-  if (vc <= 0 && d1 >= 0 && d3 <= 0) return a + d1 / (d1 - d3) * ab;
-  const Vec3 cp = p - c;
-  const double d5 = ab.dot(cp), d6 = ac.dot(cp);
-  if (d6 >= 0 && d5 <= d6) return c;
-  const double vb = d5 * d2 - d1 * d6;
-  if (vb <= 0 && d2 >= 0 && d6 <= 0) return a + d2 / (d2 - d6) * ac;
-  const double va = d3 * d6 - d5 * d4;
-  if (va <= 0 && (d4 - d3) >= 0 && (d5 - d6) >= 0) return b + (d4 - d3) / ((d4 - d3) + (d5 - d6)) * (c - b);
-  const double denom = 1.0 / (va + vb + vc);
-  return a + ab * (vb * denom) + ac * (vc * denom);
-}
-
 /// The test's own G-code reader: G0/G1 with absolute X Y Z, ';' comments.
 std::vector<Vec3> parsePositions(const std::string& gcode, int* unknownWords) {
   std::vector<Vec3> points;
@@ -118,7 +97,7 @@ double deepestIntrusion(const std::vector<Vec3>& path, const TriMesh& surface, d
       for (const Face& t : surface.F) {
         const Vec3& a = surface.V[t[0]];
         if (std::abs(a.x() - c.x()) > 3 * r + 0.1 || std::abs(a.y() - c.y()) > 3 * r + 0.1) continue;  // far
-        d2 = std::min(d2, (closestOnTriangle(c, a, surface.V[t[1]], surface.V[t[2]]) - c).squaredNorm());
+        d2 = std::min(d2, (closestPointOnTriangle(c, a, surface.V[t[1]], surface.V[t[2]]) - c).squaredNorm());
       }
       worst = std::max(worst, r - std::sqrt(d2));
     }

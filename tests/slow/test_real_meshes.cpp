@@ -71,8 +71,8 @@ TEST_P(RealMesh, SegmentedPartsPassTheCheckAndStayClose) {
               c.mesh, c.args, totals.at("parts").get<int>(), totals.at("faces_violating_c1_before_deformation").get<int>(),
               totals.at("faces_violating_c1_after_deformation").get<int>(), totals.at("faces_remeshed").get<int>(),
               hausdorff, seconds);
-  // The writer (100k samples) and the checker (200k) sample differently; both
-  // estimate the same distance from below.
+  // The writer and the checker sample the same way (CheckOptions::hausdorffSamples,
+  // fixed seed), the checker on the files as written.
   EXPECT_NEAR(hausdorff, totals.at("hausdorff").get<double>(), 0.02 * hausdorff);
   EXPECT_LE(hausdorff, 0.05);
 
