@@ -144,14 +144,14 @@ std::vector<int> relabelRemoved(const MeshTopology& topo, const std::vector<Cand
     return it != faces.end() && *it == f ? static_cast<int>(it - faces.begin()) : -1;
   };
   std::vector<int> pending;
+  std::vector<char> isPending(labels.size(), 0);
   for (size_t f = 0; f < labels.size(); ++f)
-    if (entry(labels[f], static_cast<int>(f)) < 0) pending.push_back(static_cast<int>(f));
+    if (entry(labels[f], static_cast<int>(f)) < 0) pending.push_back(static_cast<int>(f)), isPending[f] = 1;
   if (pending.empty()) return labels;
   std::vector<std::vector<std::pair<int, uint8_t>>> options(labels.size());  // only for pending faces
   for (size_t l = 0; l < sets.size(); ++l)
     for (size_t i = 0; i < sets[l].faces.size(); ++i)
-      if (entry(labels[sets[l].faces[i]], sets[l].faces[i]) < 0)
-        options[sets[l].faces[i]].emplace_back(static_cast<int>(l), sets[l].flags[i]);
+      if (isPending[sets[l].faces[i]]) options[sets[l].faces[i]].emplace_back(static_cast<int>(l), sets[l].flags[i]);
   for (const int f : pending) {
     int best = -1, bestScore = -1;
     for (const auto& [l, flag] : options[f]) {
