@@ -25,6 +25,37 @@ LoadedMesh defaultModel() {
   return loaded;
 }
 
+std::string idList(const std::vector<int>& ids) {
+  std::string s;
+  for (size_t i = 0; i < ids.size(); ++i) s += (i ? ", " : "") + std::to_string(ids[i]);
+  return s;
+}
+
+void printMoldSummary(const MoldResult& mold, LengthUnit units) {
+  std::fprintf(stderr, "parting: mold: wall %.4g, spout radius %.4g (%s)\n", mold.settings.wall,
+               mold.settings.spoutRadius, unitName(units));
+  for (size_t id = 0; id < mold.pieces.size(); ++id) {
+    const MoldPiece& p = mold.pieces[id];
+    std::string notes = p.spout ? ", pour spout" : "";
+    if (!p.spoutProblem.empty()) notes += ", NO SPOUT: " + p.spoutProblem;
+    if (!p.solidCheck.ok()) notes += ", SOLID CHECK FAILED: " + p.solidCheck.problem;
+    if (p.cavityCoverage < kMinCavityCoverage)
+      notes += ", INCOMPLETE: molds only " + std::to_string(static_cast<int>(100.0 * p.cavityCoverage)) +
+               "% of part " + std::to_string(id) + " (carved away for an earlier piece's path)";
+    if (!p.carveProblem.empty()) notes += ", " + p.carveProblem;
+    std::fprintf(stderr, "parting: mold_%02zu: %d faces, volume %.4g%s\n", id, p.solid.numFaces(), p.solidCheck.volume,
+                 notes.c_str());
+  }
+  const RemovabilityResult& r = mold.removability;
+  if (r.removable) {
+    std::fprintf(stderr, "parting: mold: the pieces come off in the order %s\n", idList(r.order).c_str());
+    return;
+  }
+  std::fprintf(stderr, "parting: mold: the pieces do NOT come apart: %s stay%s\n", idList(r.stuck).c_str(),
+               r.stuck.size() == 1 ? "s" : "");
+  for (const std::string& line : r.explain()) std::fprintf(stderr, "parting: mold:   %s\n", line.c_str());
+}
+
 void printSummary(const PipelineResult& result, const CheckReport& report, const std::string& outDir) {
   const DeformedResult& d = result.deformed;
   const Energy& e = result.segmentation.energy;
@@ -45,6 +76,7 @@ void printSummary(const PipelineResult& result, const CheckReport& report, const
                    m.solidCheck.ok() ? "" : (", SOLID CHECK FAILED: " + m.solidCheck.problem).c_str());
     }
   }
+  if (result.mold) printMoldSummary(*result.mold, result.options.units);
   std::fprintf(stderr, "parting: check %s -> %s\n", report.ok ? "passed" : "FAILED", outDir.c_str());
 }
 
@@ -80,6 +112,11 @@ int runSegment(const SegmentArgs& args) {
     if (!report.ok) {
       std::fprintf(stderr, "%s", report.toTable().c_str());
       std::fprintf(stderr, "parting: %s: the output does not pass `parting check`\n", args.outDir.c_str());
+      return kExitFailure;
+    }
+    if (args.options.requireRemovable && result.mold && !result.mold->removability.removable) {
+      std::fprintf(stderr, "parting: %s: the mold pieces do not come apart (--require-removable); see result.json "
+                           "mold.removability\n", args.outDir.c_str());
       return kExitFailure;
     }
     return result.deformed.failures.empty() ? kExitOk : kExitFailure;

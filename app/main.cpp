@@ -55,15 +55,17 @@ void addPipelineOptions(CLI::App* cmd, PipelineOptions& o, std::string& buildVol
 }
 
 // --process and its parameters (issue #5). Lengths are model units; an
-// option not given keeps its default rule (core/mill.h).
+// option not given keeps its default rule (core/mill.h, core/mold.h).
 struct ProcessFlags {
-  std::string process = "surface", units = "model";
-  double toolRadius = 0.0, stepover = 0.0;
-  CLI::Option *toolRadiusOpt = nullptr, *stepoverOpt = nullptr;
+  std::string process = "mold", units = "model", pourDirection;
+  double toolRadius = 0.0, stepover = 0.0, wall = 0.0, spoutRadius = 0.0;
+  bool noSpout = false;
+  CLI::Option *toolRadiusOpt = nullptr, *stepoverOpt = nullptr, *wallOpt = nullptr, *spoutRadiusOpt = nullptr;
 };
 
 void addProcessOptions(CLI::App* cmd, PipelineOptions& o, ProcessFlags& f) {
-  cmd->add_option("--process", f.process, "what to fabricate: surface (parts only) or mill (3-axis milling)")
+  cmd->add_option("--process", f.process,
+                  "what to fabricate: mold (multi-piece mold), mill (3-axis milling) or surface (parts only)")
       ->capture_default_str();
   cmd->add_option("--units", f.units, "unit label written into the outputs: model or mm (nothing is scaled)")
       ->capture_default_str();
@@ -71,12 +73,21 @@ void addProcessOptions(CLI::App* cmd, PipelineOptions& o, ProcessFlags& f) {
                                     "mill: ball-end radius, model units (default 1% of the longest bbox side)");
   f.stepoverOpt = cmd->add_option("--stepover", f.stepover, "mill: raster spacing, model units (default 0.4 x radius)");
   cmd->add_option("--feed", o.mill.feed, "mill: cutting feed, model units per minute")->capture_default_str();
+  f.wallOpt = cmd->add_option("--wall", f.wall,
+                              "mold: material over each piece's highest cavity point, model units "
+                              "(default 5% of the longest bbox side)");
+  f.spoutRadiusOpt = cmd->add_option("--spout-radius", f.spoutRadius,
+                                     "mold: pour spout radius, model units (default 2% of the longest bbox side)");
+  cmd->add_flag("--no-spout", f.noSpout, "mold: cut no pour spout");
+  cmd->add_option("--pour-direction", f.pourDirection, "mold: X,Y,Z pointing up while pouring (default 0,0,1)");
+  cmd->add_flag("--require-removable", o.requireRemovable,
+                "mold: when the pieces do not come apart, segment again without the blocked pieces' directions");
 }
 
 int finishProcessOptions(PipelineOptions& o, const ProcessFlags& f) {
   const std::optional<Process> p = parseProcess(f.process);
   if (!p) {
-    std::fprintf(stderr, "parting: --process must be surface or mill, got '%s'\n", f.process.c_str());
+    std::fprintf(stderr, "parting: --process must be mold, mill or surface, got '%s'\n", f.process.c_str());
     return kExitBadInput;
   }
   const std::optional<LengthUnit> u = parseUnit(f.units);
@@ -88,6 +99,17 @@ int finishProcessOptions(PipelineOptions& o, const ProcessFlags& f) {
   o.units = *u;
   if (f.toolRadiusOpt->count()) o.mill.toolRadius = f.toolRadius;
   if (f.stepoverOpt->count()) o.mill.stepover = f.stepover;
+  if (f.wallOpt->count()) o.mold.wall = f.wall;
+  if (f.spoutRadiusOpt->count()) o.mold.spoutRadius = f.spoutRadius;
+  if (f.noSpout) o.mold.spout = false;
+  if (!f.pourDirection.empty()) {
+    const std::optional<Vec3> d = parseTriple(f.pourDirection);
+    if (!d) {
+      std::fprintf(stderr, "parting: --pour-direction expects X,Y,Z (three numbers), got '%s'\n", f.pourDirection.c_str());
+      return kExitBadInput;
+    }
+    o.mold.pourDirection = *d;
+  }
   return kExitOk;
 }
 

@@ -3,6 +3,7 @@
 #include "core/errors.h"
 #include "core/mesh_io.h"
 #include "core/mill_check.h"
+#include "core/mold_check.h"
 #include "core/overlap.h"
 #include "core/projection.h"
 
@@ -834,6 +835,16 @@ CheckReport checkOutputDirectory(const std::string& inputPath, const std::string
                                                        skippedItem("gcode", "part file unreadable")};
       report.parts[i].items.insert(report.parts[i].items.end(), items.begin(), items.end());
     });
+  }
+  // --process mold (core/mold_check.h): each piece a solid; the removal verdict re-derived from the files.
+  if (result && result->value("process", std::string()) == "mold") {
+    for (size_t i = 0; i < entries.size(); ++i)
+      report.parts[i].items.push_back(entries[i].readable ? checkMoldPiece((*result)["parts"][i], outDir)
+                                                          : skippedItem("solid", "part file unreadable"));
+    std::vector<Vec3> directions;
+    for (const PartEntry& p : entries) directions.push_back(p.direction);
+    report.global.push_back(allReadable ? checkMoldRemoval(*result, meshes, directions, outDir, progress)
+                                        : skippedItem("removal", "needs every part file"));
   }
   if (distance >= 0.0)
     report.global.push_back(deviationItem(distance, boundingBoxDiagonal(input->mesh), options, &report.hausdorff));

@@ -7,7 +7,7 @@
 // inside the face), each edge (the ball against a line segment), each vertex
 // (the ball against a point) -- so a tool path through these heights never
 // gouges the part. Vertical walls below the part's boundary (the stock solid,
-// core/mill_stock.h) are touched at their top edge first, so dropping onto the
+// core/height_field_solid.h) are touched at their top edge first, so dropping onto the
 // part's triangles also clears them.
 #pragma once
 

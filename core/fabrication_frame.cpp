@@ -51,4 +51,12 @@ TriMesh toFrame(const TriMesh& mesh, const FabricationFrame& frame) {
   return out;
 }
 
+nlohmann::json frameToJson(const FabricationFrame& f) {
+  const auto vec = [](const Vec3& v) { return nlohmann::json::array({v.x(), v.y(), v.z()}); };
+  const Eigen::Matrix4d m = f.toInputMatrix();
+  nlohmann::json rows = nlohmann::json::array();
+  for (int i = 0; i < 4; ++i) rows.push_back({m(i, 0), m(i, 1), m(i, 2), m(i, 3)});
+  return {{"origin", vec(f.origin)}, {"x", vec(f.x)}, {"y", vec(f.y)}, {"z", vec(f.z)}, {"to_input", rows}};
+}
+
 }  // namespace parting

@@ -7,6 +7,8 @@
 
 #include "core/mesh.h"
 
+#include <nlohmann/json.hpp>
+
 namespace parting {
 
 struct FabricationFrame {
@@ -31,6 +33,9 @@ struct FabricationFrame {
 /// minimum corner of the part's bounding box in the frame, so every vertex has
 /// frame coordinates in [0, extent].
 FabricationFrame fabricationFrame(const TriMesh& part, const Vec3& d);
+
+/// {"origin", "x", "y", "z", "to_input": row-major 4x4}, as result.json lists a frame.
+nlohmann::json frameToJson(const FabricationFrame& frame);
 
 /// `mesh` with every vertex mapped by toFrame.
 TriMesh toFrame(const TriMesh& mesh, const FabricationFrame& frame);

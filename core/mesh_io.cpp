@@ -8,6 +8,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <numeric>
 #include <type_traits>
 
@@ -196,6 +197,29 @@ void writeStl(const std::string& path, const TriMesh& mesh) {
 
 void writeTextFile(const std::string& path, const std::string& text) {
   writeAtomically(path, [&](FILE* file) { return std::fwrite(text.data(), 1, text.size(), file) == text.size(); });
+}
+
+TriMesh roundedToFloat(const TriMesh& m) {
+  // Through memory on purpose: GCC 12 at -O3 with -frounding-math has been
+  // seen to drop a vectorised double->float->double round trip.
+  const auto toFloat = [](double x) {
+    volatile float f = static_cast<float>(x);
+    return f;
+  };
+  TriMesh out;
+  std::map<std::array<float, 3>, int> index;
+  std::vector<int> remap(m.V.size());
+  for (size_t v = 0; v < m.V.size(); ++v) {
+    const std::array<float, 3> key{toFloat(m.V[v].x()), toFloat(m.V[v].y()), toFloat(m.V[v].z())};
+    const auto [it, added] = index.emplace(key, out.numVertices());
+    if (added) out.V.emplace_back(double(key[0]), double(key[1]), double(key[2]));
+    remap[v] = it->second;
+  }
+  for (const Face& t : m.F) {
+    const Face r{remap[t[0]], remap[t[1]], remap[t[2]]};
+    if (r[0] != r[1] && r[1] != r[2] && r[2] != r[0]) out.F.push_back(r);
+  }
+  return out;
 }
 
 }  // namespace parting

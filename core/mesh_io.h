@@ -44,6 +44,13 @@ TriMesh readTriangles(const std::string& path);
 void writeObj(const std::string& path, const TriMesh& mesh);
 /// Writes binary STL (float32, as the format requires), atomically as above.
 void writeStl(const std::string& path, const TriMesh& mesh);
+
+/// `mesh` as an STL file stores it: every coordinate rounded to float.
+/// Vertices that round to the same point are welded and the faces that
+/// collapse with them dropped (for solids from corefinement, whose cuts can
+/// leave vertices closer than float spacing), so that a solid checked in
+/// memory is the one a reader of the STL file gets.
+TriMesh roundedToFloat(const TriMesh& mesh);
 /// Writes `text` to `path` atomically (temporary name, then rename).
 void writeTextFile(const std::string& path, const std::string& text);
 

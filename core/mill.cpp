@@ -3,7 +3,8 @@
 #include "core/drop_cutter.h"
 #include "core/errors.h"
 #include "core/gcode.h"
-#include "core/mill_stock.h"
+#include "core/mesh_io.h"
+#include "core/height_field_solid.h"
 
 #include <algorithm>
 #include <cmath>
@@ -17,12 +18,6 @@ void requireLength(const std::optional<double>& v, const char* what) {
     throw InputError(std::string("invalid parameter: ") + what + " must be a positive length (model units)");
 }
 
-// The solid as STL stores it (float32), so that the checked mesh is the
-// written one.
-TriMesh roundedToFloat(TriMesh m) {
-  for (Vec3& p : m.V) p = p.cast<float>().cast<double>();
-  return m;
-}
 
 }  // namespace
 

@@ -1,7 +1,7 @@
 // 3-axis milling of the height-field parts (Sec 8.2, `--process mill`). Per
 // part, in its mill frame (core/fabrication_frame.h with the origin moved to
 // the stock's corner, so the base plane is z = 0 and the part's footprint
-// starts at x = y = 0): the stock solid (core/mill_stock.h), a fine height
+// starts at x = y = 0): the stock solid (core/height_field_solid.h), a fine height
 // map (core/height_map.h), the ball-end finishing pass (core/gcode.h) and the
 // regions the tool cannot reach (core/reachability.h), which the paper does
 // not model (Sec 3.4). Lengths are model units throughout; `--units` only

@@ -82,17 +82,6 @@ bool readFrame(const nlohmann::json& frame, Eigen::Matrix4d* toInput) {
   return toInput->allFinite() && std::abs(toInput->block<3, 3>(0, 0).determinant() - 1.0) < 1e-6;
 }
 
-CheckItem checkSolidFile(const fs::path& path) {
-  if (!fs::exists(path)) return failedItem("solid", path.string() + ": missing");
-  try {
-    const SolidReport r = checkSolid(readTriangles(path.string()));
-    if (r.ok()) return {"solid", true, "closed, manifold, outward solid, volume " + fmt(r.volume)};
-    return failedItem("solid", path.filename().string() + ": " + r.problem);
-  } catch (const std::exception& e) {
-    return failedItem("solid", e.what());
-  }
-}
-
 CheckItem checkGcodeFile(const fs::path& path, const TriMesh& partInFrame, double radius, double tolerance) {
   std::ifstream in(path);
   if (!in) return failedItem("gcode", path.string() + ": missing or unreadable");
@@ -126,7 +115,7 @@ std::vector<CheckItem> checkMillPart(const nlohmann::json& entry, const nlohmann
                                  failedItem("gcode", "result.json: part has no \"mill\" entry")};
   std::vector<CheckItem> items;
   items.push_back(mill.value("solid_obj", "").empty() ? failedItem("solid", "result.json: no \"solid_obj\"")
-                                                       : checkSolidFile(dir / mill.value("solid_obj", "")));
+                                                       : checkSolidFile((dir / mill.value("solid_obj", "")).string()));
   Eigen::Matrix4d toInput;
   const double radius = summary.value("tool_radius", 0.0), tol = summary.value("tolerance", 0.0);
   if (!readFrame(mill.value("frame", nlohmann::json::object()), &toInput) || !(radius > 0.0) || !(tol > 0.0)) {

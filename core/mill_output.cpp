@@ -18,13 +18,6 @@ namespace {
 
 json vec(const Vec3& v) { return json::array({v.x(), v.y(), v.z()}); }
 
-json frameJson(const FabricationFrame& f) {
-  const Eigen::Matrix4d m = f.toInputMatrix();
-  json rows = json::array();
-  for (int i = 0; i < 4; ++i) rows.push_back({m(i, 0), m(i, 1), m(i, 2), m(i, 3)});
-  return {{"origin", vec(f.origin)}, {"x", vec(f.x)}, {"y", vec(f.y)}, {"z", vec(f.z)}, {"to_input", rows}};
-}
-
 json partJson(int id, const MilledPart& m, const MillSettings& s) {
   const double fraction = m.reach.area > 0.0 ? m.reach.unreachableArea / m.reach.area : 0.0;
   return {{"solid", millFileName(id, "stl")},
@@ -32,7 +25,7 @@ json partJson(int id, const MilledPart& m, const MillSettings& s) {
           {"gcode", millFileName(id, "gcode")},
           {"heightmap", millFileName(id, "png")},
           {"heightmap_json", millFileName(id, "json")},
-          {"frame", frameJson(m.frame)},
+          {"frame", frameToJson(m.frame)},
           {"stock_min", vec(m.stockMin)},
           {"stock_max", vec(m.stockMax)},
           {"base_plane_z", 0.0},
@@ -82,7 +75,7 @@ std::vector<json> writeMillFiles(const std::string& dirName, const MillResult& m
     writeObj((dir / millFileName(id, "obj")).string(), m.solid);
     writePng16((dir / millFileName(id, "png")).string(), m.heightMap.width, m.heightMap.height,
                encodeHeightMap(m.heightMap, m.zMin, m.zMax));
-    const json sidecar = heightMapJson(m.heightMap, m.zMin, m.zMax, millFileName(id, "png"), frameJson(m.frame), units);
+    const json sidecar = heightMapJson(m.heightMap, m.zMin, m.zMax, millFileName(id, "png"), frameToJson(m.frame), units);
     writeTextFile((dir / millFileName(id, "json")).string(), sidecar.dump(2) + "\n");
     writeGcodeFile(dir / millFileName(id, "gcode"), id, m, s, units);
     parts.push_back(partJson(id, m, s));

@@ -2,6 +2,7 @@
 #include "core/check.h"
 #include "core/fabrication_frame.h"
 #include "core/mill_output.h"
+#include "core/mold_output.h"
 #include "core/pipeline.h"
 #include "core/scene_export.h"
 #include "core/session.h"
@@ -38,10 +39,11 @@ json partFrame(const TriMesh& part, const Vec3& d) {
 }
 
 // scene.glb: the parts exploded along their directions by a quarter of the
-// input's diagonal; the mill solids (placed from their frames) as a second
-// group beside them, one and a half bounding boxes along +x.
+// input's diagonal; the mill solids (placed from their frames) or the mold
+// pieces (pulled apart along their directions by half the diagonal) as a
+// second group beside them, one and a half bounding boxes along +x.
 void writeScene(const fs::path& dir, const PreparedMesh& mesh, const DeformedResult& d, const MillResult* mill,
-                const std::string& units) {
+                const MoldResult* mold, const std::string& units) {
   const auto box = boundingBox(mesh.loaded.mesh);
   const double explode = 0.25 * boundingBoxDiagonal(mesh.loaded.mesh);
   std::vector<SceneGroup> groups(1);
@@ -68,6 +70,20 @@ void writeScene(const fs::path& dir, const PreparedMesh& mesh, const DeformedRes
       solids.nodes.push_back(std::move(n));
     }
     groups.push_back(std::move(solids));
+  }
+  if (mold) {
+    SceneGroup pieces;
+    pieces.name = "mold";
+    pieces.translation = Vec3(1.5 * (box[1].x() - box[0].x()) + 2.0 * explode, 0.0, 0.0);
+    for (int id = 0; id < static_cast<int>(mold->pieces.size()); ++id) {
+      SceneNode n;
+      n.name = moldFileName(id, "stl").substr(0, 7);
+      n.mesh = mold->pieces[id].solid;
+      n.offset = 2.0 * explode * d.parts[id].direction;
+      n.colour = partColour(id);
+      pieces.nodes.push_back(std::move(n));
+    }
+    groups.push_back(std::move(pieces));
   }
   writeSceneGlb((dir / "scene.glb").string(), groups, units);
 }
@@ -121,7 +137,7 @@ void writeFiles(const fs::path& dir, const PreparedMesh& mesh, const PipelineRes
   // A result assembled without the process stage (the editor's export) gets it here.
   PipelineResult withProcess;
   const PipelineResult* full = &r;
-  if (r.options.process == Process::Mill && !r.mill) {
+  if ((r.options.process == Process::Mill && !r.mill) || (r.options.process == Process::Mold && !r.mold)) {
     withProcess = r;
     runProcessStage(mesh, withProcess);
     full = &withProcess;
@@ -129,7 +145,10 @@ void writeFiles(const fs::path& dir, const PreparedMesh& mesh, const PipelineRes
   json millSummary = nullptr;
   std::vector<json> millParts;
   if (full->mill) millParts = writeMillFiles(dir.string(), *full->mill, units, &millSummary);
-  writeScene(dir, mesh, d, full->mill ? &*full->mill : nullptr, units);
+  json moldSummary = nullptr;
+  std::vector<json> moldParts;
+  if (full->mold) moldParts = writeMoldFiles(dir.string(), *full->mold, units, &moldSummary);
+  writeScene(dir, mesh, d, full->mill ? &*full->mill : nullptr, full->mold ? &*full->mold : nullptr, units);
   json parts = json::array();
   for (int id = 0; id < static_cast<int>(d.parts.size()); ++id) {
     const TriMesh part = extractPartMesh(d.deformed, d.deformedFacePart, id);
@@ -151,6 +170,7 @@ void writeFiles(const fs::path& dir, const PreparedMesh& mesh, const PipelineRes
                      {"file", partName(id, "obj")},
                      {"stl", partName(id, "stl")}});
     if (id < static_cast<int>(millParts.size())) parts.back()["mill"] = millParts[id];
+    if (id < static_cast<int>(moldParts.size())) parts.back()["mold"] = moldParts[id];
   }
   writeObj((dir / "deformed.obj").string(), d.deformed);
 
@@ -182,6 +202,7 @@ void writeFiles(const fs::path& dir, const PreparedMesh& mesh, const PipelineRes
       {"length_unit", units},
       {"scene", "scene.glb"},
       {"mill", millSummary},
+      {"mold", moldSummary},
       {"parts", parts},
       {"totals", totalsJson(mesh, r, hausdorff)},
       {"timings", timings},

@@ -188,6 +188,7 @@ void validatePipelineOptions(const PipelineOptions& o) {
       require(std::isfinite((*o.buildVolume)[i]) && (*o.buildVolume)[i] > 0.0,
               "--build-volume needs three positive sizes X,Y,Z");
   validateMillOptions(o.mill);
+  validateMoldOptions(o.mold);
 }
 
 PreparedMesh prepareMesh(LoadedMesh loaded) {

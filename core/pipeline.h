@@ -12,6 +12,7 @@
 #include "core/mesh_io.h"
 #include "core/mesh_topology.h"
 #include "core/mill.h"
+#include "core/mold.h"
 #include "core/parts.h"
 #include "core/process.h"
 #include "core/progress.h"
@@ -25,9 +26,13 @@ namespace parting {
 /// Every parameter of a run, with the paper's defaults (Sec 8.1). The CLI and
 /// the editor's panel edit this same struct.
 struct PipelineOptions {
-  Process process = Process::Surface;   ///< what the run fabricates (--process): parts only, or mill outputs
+  Process process = Process::Mold;      ///< what the run fabricates (--process): mold pieces, mill outputs, or
+                                        ///< the parts only
   LengthUnit units = LengthUnit::Model; ///< unit label written into every output (--units); nothing is scaled
   MillOptions mill;                     ///< --process mill: tool radius, stepover, feed, ... (core/mill.h)
+  MoldOptions mold;                     ///< --process mold: wall, spout, pouring direction (core/mold.h)
+  bool requireRemovable = false;        ///< --process mold: when the pieces do not come apart, segment again with
+                                        ///< the blocked pieces' labels barred (runPipeline), up to repairRounds times
   double gamma = 0.05;          ///< Sec 4.1: max projected area of an absorbed complement component, unit-cube units
   double lambda = 1000.0;       ///< Eq. 5: cost per label used
   int directions = 600;         ///< Sec 4: uniformly sampled directions (adaptive refinement adds a few more)
@@ -118,6 +123,7 @@ DeformedResult deformAndRemesh(const PreparedMesh& mesh, const std::vector<Candi
 /// Everything a full run produces.
 struct PipelineResult {
   std::optional<MillResult> mill;   ///< --process mill: per part solid, height map, G-code, reach (runProcessStage)
+  std::optional<MoldResult> mold;   ///< --process mold: per part piece, spout, removal analysis (runProcessStage)
   PipelineOptions options;
   std::vector<Vec3> directions;
   std::vector<CandidateSet> sets;
@@ -133,9 +139,10 @@ PipelineResult runPipeline(const PreparedMesh& mesh, const UserConstraints& cons
                            const PipelineOptions& options, const Progress& progress = {});
 
 /// The process-specific stage after the parts are final (issue #5): for
-/// --process mill, fills result.mill (timed as stage "mill"); nothing for
-/// --process surface. runPipeline's callers run it before writing; the
-/// writer runs it itself when a mill result is missing.
+/// --process mill, fills result.mill (timed as stage "mill"); for --process
+/// mold, result.mold (stage "mold"); nothing for --process surface.
+/// runPipeline's callers run it before writing; the writer runs it itself
+/// when the process's result is missing.
 void runProcessStage(const PreparedMesh& mesh, PipelineResult& result, const Progress& progress = {});
 
 /// Throws InputError unless `dir` is absent, an empty directory, or an earlier

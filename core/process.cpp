@@ -6,6 +6,7 @@ const char* processName(Process p) {
   switch (p) {
     case Process::Surface: return "surface";
     case Process::Mill: return "mill";
+    case Process::Mold: return "mold";
   }
   return "surface";
 }
@@ -13,6 +14,7 @@ const char* processName(Process p) {
 std::optional<Process> parseProcess(const std::string& name) {
   if (name == "surface") return Process::Surface;
   if (name == "mill") return Process::Mill;
+  if (name == "mold") return Process::Mold;
   return std::nullopt;
 }
 

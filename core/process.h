@@ -9,10 +9,11 @@
 namespace parting {
 
 /// The fabrication process of `parting segment --process`. New processes
-/// (mold, print) are added here and in processName/parseProcess.
+/// (print) are added here and in processName/parseProcess.
 enum class Process {
-  Surface,  ///< the parts as surfaces only (part_NN.obj/.stl); the default for now
+  Surface,  ///< the parts as surfaces only (part_NN.obj/.stl)
   Mill,     ///< 3-axis milling (Sec 8.2): stock solids, height maps, G-code, unreachable regions
+  Mold,     ///< multi-piece casting (Sec 8.1): a mold piece per part, pour spout, removal analysis; the default
 };
 
 /// The length unit the user says the model is in (`--units`). parting never
@@ -23,7 +24,7 @@ enum class LengthUnit {
   Millimetre,  ///< "mm"
 };
 
-/// "surface", "mill".
+/// "surface", "mill", "mold".
 const char* processName(Process p);
 /// The inverse of processName; nullopt for an unknown name.
 std::optional<Process> parseProcess(const std::string& name);

@@ -7,7 +7,7 @@
 namespace parting {
 
 void runProcessStage(const PreparedMesh& mesh, PipelineResult& r, const Progress& progress) {
-  if (r.options.process != Process::Mill) return;
+  if (r.options.process == Process::Surface) return;
   const auto start = std::chrono::steady_clock::now();
   const DeformedResult& d = r.deformed;
   std::vector<TriMesh> parts;
@@ -17,9 +17,13 @@ void runProcessStage(const PreparedMesh& mesh, PipelineResult& r, const Progress
     directions.push_back(d.parts[id].direction);
   }
   const auto box = boundingBox(mesh.loaded.mesh);
-  const MillSettings settings = resolveMillOptions(r.options.mill, (box[1] - box[0]).maxCoeff());
-  r.mill = millParts(parts, directions, settings, progress);
-  r.times.add("mill", std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+  const double longestSide = (box[1] - box[0]).maxCoeff();
+  const char* stage = processName(r.options.process);
+  if (r.options.process == Process::Mill)
+    r.mill = millParts(parts, directions, resolveMillOptions(r.options.mill, longestSide), progress);
+  else
+    r.mold = moldParts(parts, directions, resolveMoldOptions(r.options.mold, longestSide), progress);
+  r.times.add(stage, std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
 }
 
 }  // namespace parting

@@ -61,6 +61,24 @@ MillOptions millFromJson(const nlohmann::json& j, const std::string& source) {
   return m;
 }
 
+// The mold parameters (core/mold.h); null = the default rule.
+nlohmann::json moldToJson(const MoldOptions& m) {
+  const Vec3& p = m.pourDirection;
+  return {{"wall", optionalLength(m.wall)}, {"spout", m.spout}, {"spout_radius", optionalLength(m.spoutRadius)},
+          {"pour_direction", {p.x(), p.y(), p.z()}}, {"removal_samples", m.removability.samplesPerPiece}};
+}
+
+MoldOptions moldFromJson(const nlohmann::json& j, const std::string& source) {
+  MoldOptions m;
+  if (!j.is_object()) throw InputError(source, "session \"options.mold\" must be an object");
+  readOptionalLength(j, "wall", &m.wall, source);
+  readField(j, "spout", &m.spout, source);
+  readOptionalLength(j, "spout_radius", &m.spoutRadius, source);
+  if (j.contains("pour_direction")) m.pourDirection = readVec3(j["pour_direction"], source, "options.mold.pour_direction");
+  readField(j, "removal_samples", &m.removability.samplesPerPiece, source);
+  return m;
+}
+
 }  // namespace
 
 nlohmann::json optionsToJson(const PipelineOptions& o) {
@@ -81,6 +99,8 @@ nlohmann::json optionsToJson(const PipelineOptions& o) {
   j["process"] = processName(o.process);
   j["units"] = unitName(o.units);
   j["mill"] = millToJson(o.mill);
+  j["mold"] = moldToJson(o.mold);
+  j["require_removable"] = o.requireRemovable;
   return j;
 }
 
@@ -117,6 +137,8 @@ PipelineOptions optionsFromJson(const nlohmann::json& j, const std::string& sour
     o.units = *u;
   }
   if (j.contains("mill") && !j["mill"].is_null()) o.mill = millFromJson(j["mill"], source);
+  if (j.contains("mold") && !j["mold"].is_null()) o.mold = moldFromJson(j["mold"], source);
+  readField(j, "require_removable", &o.requireRemovable, source);
   try {
     validatePipelineOptions(o);
   } catch (const InputError& e) {

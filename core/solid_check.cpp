@@ -1,5 +1,7 @@
 #include "core/solid_check.h"
 
+#include "core/mesh_io.h"
+
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/Polygon_mesh_processing/self_intersections.h>
 #include <CGAL/Surface_mesh.h>
@@ -7,6 +9,7 @@
 #include <algorithm>
 #include <cstdint>
 #include <cstdio>
+#include <filesystem>
 #include <numeric>
 
 namespace parting {
@@ -159,6 +162,20 @@ SolidReport checkSolid(const TriMesh& mesh) {
   checkOutward(mesh, r);
   if (r.closed && r.edgeManifold && r.vertexManifold && r.consistentlyOriented) checkSelfIntersections(mesh, r);
   return r;
+}
+
+CheckItem checkSolidFile(const std::string& path) {
+  const std::string name = std::filesystem::path(path).filename().string();
+  if (!std::filesystem::exists(path)) return {"solid", false, path + ": missing", 1};
+  try {
+    const SolidReport r = checkSolid(readTriangles(path));
+    char volume[32];
+    std::snprintf(volume, sizeof volume, "%.6g", r.volume);
+    if (r.ok()) return {"solid", true, std::string("closed, manifold, outward solid, volume ") + volume};
+    return {"solid", false, name + ": " + r.problem, 1};
+  } catch (const std::exception& e) {
+    return {"solid", false, e.what(), 1};
+  }
 }
 
 }  // namespace parting

@@ -5,6 +5,7 @@
 // later) at write time and again by `parting check` on the written files.
 #pragma once
 
+#include "core/check.h"
 #include "core/mesh.h"
 
 #include <nlohmann/json.hpp>
@@ -34,5 +35,9 @@ struct SolidReport {
 /// Checks `mesh` as a solid. The self-intersection test runs only when the
 /// mesh is a closed, oriented 2-manifold (CGAL needs a valid face graph).
 SolidReport checkSolid(const TriMesh& mesh);
+
+/// The "solid" item of `parting check` for a solid written to `path` (STL or
+/// OBJ): fails when the file is missing, unreadable or not a valid solid.
+CheckItem checkSolidFile(const std::string& path);
 
 }  // namespace parting

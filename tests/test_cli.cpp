@@ -72,6 +72,10 @@ INSTANTIATE_TEST_SUITE_P(
                 "--tool-radius"},
         BadCase{"stepover", "ok.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n", "--process mill --stepover 0", "--stepover"},
         BadCase{"feed", "ok.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n", "--process mill --feed -5", "--feed"},
+        BadCase{"wall", "ok.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n", "--wall -1", "--wall"},
+        BadCase{"pourzero", "ok.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n", "--pour-direction 0,0,0",
+                "--pour-direction"},
+        BadCase{"pourtext", "ok.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n", "--pour-direction up", "--pour-direction"},
         BadCase{"process", "ok.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n", "--process drill", "--process"},
         BadCase{"units", "ok.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n", "--units furlong", "--units"}),
     [](const auto& info) { return info.param.name; });
@@ -152,6 +156,50 @@ TEST(Cli, MillProcessOnARealMesh) {
   const std::string gcode = dir + "/out/" + result["parts"][0]["mill"]["gcode"].get<std::string>();
   std::ofstream(gcode, std::ios::app) << "G1 X0.2 Y0.2 Z-1\n";
   EXPECT_EQ(test::runCommand(exe() + " check '" + *mesh + "' '" + dir + "/out' > /dev/null"), 1);
+}
+
+// --process mold (the default) end to end on a real mesh: a checked solid
+// per part, the removal verdict in result.json, re-derived by `parting check`
+// from the files, which catches a result.json that claims otherwise.
+TEST(Cli, MoldProcessOnARealMesh) {
+  const auto mesh = test::sharedMesh("spot.ply");
+  if (!mesh) GTEST_SKIP() << "../shared/meshes/spot.ply not present";
+  const std::string dir = test::scratchDir("cli_mold");
+  std::string output;
+  const int rc = test::runCommand(exe() + " segment '" + *mesh + "' -o '" + dir + "/out' --directions 200 --restarts 2",
+                                  &output);
+  ASSERT_EQ(rc, 0) << output;
+  EXPECT_NE(output.find("parting: mold_00:"), std::string::npos) << output;
+  std::ifstream in(dir + "/out/result.json");
+  nlohmann::json result = nlohmann::json::parse(in);
+  EXPECT_EQ(result["process"], "mold");
+  const nlohmann::json& removal = result["mold"]["removability"];
+  ASSERT_TRUE(removal["removable"].is_boolean());
+  // Every piece comes off or is listed as stuck, and the removal order is a permutation of what came off.
+  EXPECT_EQ(removal["order"].size() + removal["stuck"].size(), result["parts"].size());
+  int sceneFaces = 0;
+  for (const auto& part : result["parts"]) {
+    const auto& mold = part["mold"];
+    EXPECT_TRUE(mold["solid_check"]["ok"].get<bool>()) << mold["solid_check"]["problem"];
+    EXPECT_TRUE(fs::exists(dir + "/out/" + mold["solid"].get<std::string>()));
+    sceneFaces += part["faces"].get<int>();
+    sceneFaces += parting::readTriangles(dir + "/out/" + mold["solid_obj"].get<std::string>()).numFaces();
+  }
+  EXPECT_EQ(parting::readTriangles(dir + "/out/scene.glb").numFaces(), sceneFaces);
+  ASSERT_EQ(test::runCommand(exe() + " check '" + *mesh + "' '" + dir + "/out' --json > '" + dir + "/check.json'"), 0);
+  std::ifstream c(dir + "/check.json");
+  const nlohmann::json check = nlohmann::json::parse(c);
+  bool removalItem = false;
+  for (const auto& item : check["global"])
+    if (item["name"] == "removal") removalItem = item["ok"].get<bool>();
+  EXPECT_TRUE(removalItem) << check["global"];
+
+  // A result.json claiming the opposite verdict fails the check.
+  result["mold"]["removability"]["removable"] = !removal["removable"].get<bool>();
+  std::ofstream(dir + "/out/result.json") << result.dump(2);
+  std::string lie;
+  EXPECT_EQ(test::runCommand(exe() + " check '" + *mesh + "' '" + dir + "/out'", &lie), 1);
+  EXPECT_NE(lie.find("removal"), std::string::npos) << lie;
 }
 
 TEST(Cli, CheckRejectsATamperedOutput) {

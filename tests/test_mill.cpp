@@ -8,7 +8,7 @@
 #include "core/height_map.h"
 #include "core/mill.h"
 #include "core/mill_check.h"
-#include "core/mill_stock.h"
+#include "core/height_field_solid.h"
 #include "core/png16.h"
 #include "core/reachability.h"
 #include "core/solid_check.h"

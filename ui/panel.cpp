@@ -3,6 +3,7 @@
 #include <imgui.h>
 #include <imgui_stdlib.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 
@@ -70,14 +71,16 @@ void parameterSection(EditorState& s) {
 
 // Issue #5: the process the export fabricates (the segmentation does not
 // depend on it, so changing it re-plans nothing). Lengths are model units;
-// 0 in a length field means the default rule of core/mill.h.
+// 0 in a length field means the default rule of core/mill.h / core/mold.h.
 void processSection(EditorState& s) {
   PipelineOptions& o = s.options;
   const PipelineOptions before = o;
-  int process = o.process == Process::Mill ? 1 : 0;
-  const char* processes[] = {"surface (parts only)", "mill (3-axis)"};
-  if (ImGui::Combo("process", &process, processes, 2)) {
-    o.process = process == 1 ? Process::Mill : Process::Surface;
+  // Combo order; the index is the position in this list.
+  const Process order[] = {Process::Mold, Process::Mill, Process::Surface};
+  const char* processes[] = {"mold (multi-piece)", "mill (3-axis)", "surface (parts only)"};
+  int process = static_cast<int>(std::find(std::begin(order), std::end(order), o.process) - std::begin(order));
+  if (ImGui::Combo("process", &process, processes, 3)) {
+    o.process = order[process];
     commitOptionsChange(s, before, "process");
   }
   int unit = o.units == LengthUnit::Millimetre ? 1 : 0;
@@ -86,13 +89,19 @@ void processSection(EditorState& s) {
     o.units = unit == 1 ? LengthUnit::Millimetre : LengthUnit::Model;
     commitOptionsChange(s, before, "units");
   }
-  if (o.process != Process::Mill) return;
   const auto length = [&](const char* label, std::optional<double>& value) {
     double v = value.value_or(0.0);
     ImGui::InputDouble(label, &v, 0.0, 0.0, "%.4g");
     value = v > 0.0 && std::isfinite(v) ? std::optional<double>(v) : std::nullopt;
     trackEdit(s, label);
   };
+  if (o.process == Process::Mold) {
+    length("wall (0 = auto)", o.mold.wall);
+    if (ImGui::Checkbox("pour spout", &o.mold.spout)) commitOptionsChange(s, before, "pour spout");
+    if (o.mold.spout) length("spout radius (0 = auto)", o.mold.spoutRadius);
+    return;
+  }
+  if (o.process != Process::Mill) return;
   length("tool radius (0 = auto)", o.mill.toolRadius);
   length("stepover (0 = auto)", o.mill.stepover);
   ImGui::InputDouble("feed (per min)", &o.mill.feed, 0.0, 0.0, "%.4g");

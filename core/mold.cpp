@@ -1,0 +1,398 @@
+#include "core/mold.h"
+
+#include "core/errors.h"
+#include "core/height_field_solid.h"
+#include "core/mesh_io.h"
+
+#include <CGAL/Exact_predicates_exact_constructions_kernel.h>
+#include <CGAL/Polygon_mesh_processing/corefinement.h>
+#include <CGAL/AABB_traits.h>
+#include <CGAL/AABB_tree.h>
+#include <CGAL/AABB_triangle_primitive.h>
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/Surface_mesh.h>
+#include <CGAL/Surface_mesh_simplification/Policies/Edge_collapse/Bounded_normal_change_placement.h>
+#include <CGAL/Surface_mesh_simplification/Policies/Edge_collapse/Edge_length_cost.h>
+#include <CGAL/Surface_mesh_simplification/Policies/Edge_collapse/Edge_length_stop_predicate.h>
+#include <CGAL/Surface_mesh_simplification/Policies/Edge_collapse/Midpoint_placement.h>
+#include <CGAL/Surface_mesh_simplification/edge_collapse.h>
+
+#include <atomic>
+#include <cmath>
+#include <map>
+
+
+namespace parting {
+
+namespace {
+
+// Exact constructions: the intersection points of the corefinement are exact,
+// so the result is a valid solid before its points are rounded to doubles.
+using Kernel = CGAL::Exact_predicates_exact_constructions_kernel;
+using SurfaceMesh = CGAL::Surface_mesh<Kernel::Point_3>;
+
+void requireLength(const std::optional<double>& v, const char* what) {
+  if (v && !(std::isfinite(*v) && *v > 0.0 && *v < 1e12))
+    throw InputError(std::string("invalid parameter: ") + what + " must be a positive length (model units)");
+}
+
+SurfaceMesh toSurfaceMesh(const TriMesh& m) {
+  SurfaceMesh out;
+  std::vector<SurfaceMesh::Vertex_index> v;
+  v.reserve(m.V.size());
+  for (const Vec3& p : m.V) v.push_back(out.add_vertex(Kernel::Point_3(p.x(), p.y(), p.z())));
+  for (const Face& t : m.F) out.add_face(v[t[0]], v[t[1]], v[t[2]]);
+  return out;
+}
+
+TriMesh fromSurfaceMesh(const SurfaceMesh& m) {
+  TriMesh out;
+  std::vector<int> index(m.number_of_vertices() + m.number_of_removed_vertices(), -1);
+  for (const auto v : m.vertices()) {
+    index[v.idx()] = out.numVertices();
+    const auto& p = m.point(v);
+    out.V.emplace_back(CGAL::to_double(p.x()), CGAL::to_double(p.y()), CGAL::to_double(p.z()));
+  }
+  for (const auto f : m.faces()) {
+    Face t{};
+    int k = 0;
+    for (const auto v : m.vertices_around_face(m.halfedge(f))) {
+      if (k == 3) break;
+      t[k++] = index[v.idx()];
+    }
+    out.F.push_back(t);
+  }
+  return out;
+}
+
+// Collapses the edges shorter than `tolerance`, shortest first, unless a
+// collapse would turn a face over. Corefinement cuts near existing vertices
+// leave such edges; rounded to float (STL) they become zero-area faces.
+TriMesh collapseShortEdges(const TriMesh& m, double tolerance) {
+  using Simple = CGAL::Exact_predicates_inexact_constructions_kernel;
+  using Mesh = CGAL::Surface_mesh<Simple::Point_3>;
+  namespace SMS = CGAL::Surface_mesh_simplification;
+  Mesh mesh;
+  std::vector<Mesh::Vertex_index> v;
+  for (const Vec3& p : m.V) v.push_back(mesh.add_vertex(Simple::Point_3(p.x(), p.y(), p.z())));
+  for (const Face& t : m.F) mesh.add_face(v[t[0]], v[t[1]], v[t[2]]);
+  SMS::Edge_length_stop_predicate<double> stop(tolerance);
+  SMS::edge_collapse(mesh, stop,
+                     CGAL::parameters::get_cost(SMS::Edge_length_cost<Mesh>())
+                         .get_placement(SMS::Bounded_normal_change_placement<SMS::Midpoint_placement<Mesh>>()));
+  mesh.collect_garbage();
+  TriMesh out;
+  for (const auto vi : mesh.vertices()) {
+    const auto& p = mesh.point(vi);
+    out.V.emplace_back(p.x(), p.y(), p.z());
+  }
+  for (const auto f : mesh.faces()) {
+    Face t{};
+    int k = 0;
+    for (const auto vi : mesh.vertices_around_face(mesh.halfedge(f)))
+      if (k < 3) t[k++] = static_cast<int>(vi.idx());
+    out.F.push_back(t);
+  }
+  return out;
+}
+
+// The share of `part`'s area whose faces still bound `piece` (their
+// centroids lie on its surface, within `tolerance`): less than all of it when
+// carving took away some of the cavity.
+double cavityCoverage(const TriMesh& part, const TriMesh& piece, double tolerance) {
+  using Simple = CGAL::Exact_predicates_inexact_constructions_kernel;
+  using Triangle = Simple::Triangle_3;
+  using Primitive = CGAL::AABB_triangle_primitive<Simple, std::vector<Triangle>::const_iterator>;
+  std::vector<Triangle> triangles;
+  const auto point = [](const Vec3& p) { return Simple::Point_3(p.x(), p.y(), p.z()); };
+  for (const Face& t : piece.F) triangles.emplace_back(point(piece.V[t[0]]), point(piece.V[t[1]]), point(piece.V[t[2]]));
+  if (triangles.empty()) return 0.0;
+  CGAL::AABB_tree<CGAL::AABB_traits<Simple, Primitive>> tree(triangles.cbegin(), triangles.cend());
+  tree.accelerate_distance_queries();
+  double covered = 0.0, total = 0.0;
+  for (int f = 0; f < part.numFaces(); ++f) {
+    const double a = faceArea(part, f);
+    const Vec3 c = (part.V[part.F[f][0]] + part.V[part.F[f][1]] + part.V[part.F[f][2]]) / 3.0;
+    total += a;
+    if (tree.squared_distance(point(c)) <= tolerance * tolerance) covered += a;
+  }
+  return total > 0.0 ? covered / total : 1.0;
+}
+
+// A closed prism of `segments` sides around the vertical axis through (x, y),
+// from z0 up to z1, outward faces.
+TriMesh cylinder(double x, double y, double radius, double z0, double z1, int segments = 32) {
+  TriMesh c;
+  for (int k = 0; k < segments; ++k) {
+    const double a = 6.283185307179586 * k / segments;
+    c.V.emplace_back(x + radius * std::cos(a), y + radius * std::sin(a), z0);
+    c.V.emplace_back(x + radius * std::cos(a), y + radius * std::sin(a), z1);
+  }
+  const int bottom = c.numVertices(), top = bottom + 1;
+  c.V.emplace_back(x, y, z0);
+  c.V.emplace_back(x, y, z1);
+  for (int k = 0; k < segments; ++k) {
+    const int b0 = 2 * k, t0 = 2 * k + 1, b1 = 2 * ((k + 1) % segments), t1 = b1 + 1;
+    c.F.push_back({b0, b1, t1});
+    c.F.push_back({b0, t1, t0});
+    c.F.push_back({bottom, b1, b0});
+    c.F.push_back({top, t0, t1});
+  }
+  return c;
+}
+
+// a minus b through CGAL's corefinement; nullopt (and why) when it fails.
+std::optional<TriMesh> difference(const TriMesh& a, const TriMesh& b, std::string* problem) {
+  SurfaceMesh sa = toSurfaceMesh(a), sb = toSurfaceMesh(b), out;
+  namespace PMP = CGAL::Polygon_mesh_processing;
+  try {
+    if (!PMP::corefine_and_compute_difference(sa, sb, out)) {
+      *problem = "CGAL corefinement found no valid difference";
+      return std::nullopt;
+    }
+  } catch (const std::exception& e) {
+    *problem = std::string("CGAL corefinement failed: ") + e.what();
+    return std::nullopt;
+  }
+  return fromSurfaceMesh(out);
+}
+
+// The spout: a hole along the piece's direction from the cavity point `at`
+// (frame coordinates) through the back. Its bottom sits below the cavity
+// everywhere within the radius, in the cast, so the hole opens into the cavity.
+std::optional<TriMesh> cutSpout(const TriMesh& block, const TriMesh& surface, const Vec3& at, double radius,
+                                double backZ, std::string* problem) {
+  double lowest = at.z();
+  for (const Vec3& p : surface.V)
+    if ((p.head<2>() - at.head<2>()).norm() <= 1.5 * radius) lowest = std::min(lowest, p.z());
+  return difference(block, cylinder(at.x(), at.y(), radius, lowest - radius, backZ + radius), problem);
+}
+
+// The part surface (frame coordinates) moved by `by` down and, at its
+// boundary, outward in the plane. A sweep built on it contains the block over
+// the part with a margin, and no longer shares the seam edges exactly with the
+// neighbouring blocks: such exact contacts (a seam edge lying in a sweep's
+// wall plane) crash CGAL 5.5's corefinement.
+TriMesh grownSurface(const TriMesh& surface, double by) {
+  TriMesh out = surface;
+  std::vector<Vec2> outward(surface.V.size(), Vec2::Zero());
+  // A boundary edge a->b has the footprint on its left (outer loops run
+  // counter-clockwise, holes clockwise), so its right normal points out.
+  for (const auto& [a, b] : boundaryEdges(surface)) {
+    const Vec2 e = (surface.V[b] - surface.V[a]).head<2>();
+    if (e.norm() <= 0.0) continue;
+    const Vec2 right = Vec2(e.y(), -e.x()).normalized();
+    outward[a] += right, outward[b] += right;
+  }
+  for (size_t v = 0; v < surface.V.size(); ++v) {
+    out.V[v].z() -= by;
+    if (outward[v].norm() < 1e-12) continue;
+    // Sharp corners move farther so that both edges' offsets reach `by`.
+    const Vec2 n = outward[v].normalized();
+    out.V[v].head<2>() += by / std::max(0.25, 0.5 * outward[v].norm()) * n;
+  }
+  return out;
+}
+
+// A piece's block extended along its direction past the whole mold (`lo`,
+// `hi`: the mold's bounding box) and grown by `margin` (grownSurface): what
+// the piece sweeps through on its way out, with a margin.
+struct Sweep {
+  TriMesh mesh;
+  std::array<Vec3, 2> box;
+  std::string problem; ///< empty when it is a valid solid that corefinement may use
+};
+
+std::vector<Sweep> makeSweeps(const std::vector<TriMesh>& surfaces, const std::vector<MoldPiece>& pieces,
+                              const Vec3& lo, const Vec3& hi, double wall, double margin) {
+  std::vector<Sweep> sweeps(surfaces.size());
+  const Vec3 corner[2] = {lo, hi};
+  for (size_t i = 0; i < surfaces.size(); ++i) {
+    const FabricationFrame& f = pieces[i].frame;
+    double top = pieces[i].backHeight;
+    for (int k = 0; k < 8; ++k)
+      top = std::max(top, f.toFrame(Vec3(corner[k & 1].x(), corner[(k >> 1) & 1].y(), corner[k >> 2].z())).z());
+    Sweep& s = sweeps[i];
+    if (!pieces[i].carveProblem.empty()) {
+      s.problem = "its block is not a valid solid";
+      continue;
+    }
+    // Growing can fold the surface where its boundary loops run closer than
+    // the margin; a smaller margin may not.
+    for (const double grow : {margin, 0.5 * margin, 0.25 * margin}) {
+      s.mesh = moldBlock(grownSurface(surfaces[i], grow), top + wall);
+      for (Vec3& p : s.mesh.V) p = f.toInput(p);
+      s.box = boundingBox(s.mesh);
+      const SolidReport check = checkSolid(s.mesh);
+      s.problem = check.ok() ? "" : "its sweep is not a valid solid (" + check.problem + ")";
+      if (check.ok()) break;
+    }
+  }
+  return sweeps;
+}
+
+bool boxesOverlap(const std::array<Vec3, 2>& a, const std::array<Vec3, 2>& b) {
+  return (a[0].array() <= b[1].array()).all() && (b[0].array() <= a[1].array()).all();
+}
+
+// `block` minus the sweeps of the pieces `earlier`, its short cut edges
+// collapsed. On a failed difference, `problem` says which and the block keeps
+// what was cut so far.
+TriMesh carve(TriMesh block, const std::vector<int>& earlier, const std::vector<Sweep>& sweeps, double diagonal,
+              const Progress& progress, std::string* problem) {
+  constexpr double kShortEdge = 1e-6;  // fraction of the diagonal: shorter cut edges are artefacts
+  bool cut = false;
+  for (const int i : earlier) {
+    progress.checkCancel();
+    if (!boxesOverlap(boundingBox(block), sweeps[i].box)) continue;
+    if (!sweeps[i].problem.empty()) {
+      *problem = "not carved clear of piece " + std::to_string(i) + ": " + sweeps[i].problem;
+      continue;
+    }
+    std::string why;
+    std::optional<TriMesh> rest = difference(block, sweeps[i].mesh, &why);
+    if (!rest) {
+      *problem = "not carved clear of piece " + std::to_string(i) + ": " + why;
+      break;
+    }
+    block = std::move(*rest);
+    cut = true;
+  }
+  return cut ? collapseShortEdges(block, kShortEdge * diagonal) : block;
+}
+
+
+}  // namespace
+
+void validateMoldOptions(const MoldOptions& o) {
+  requireLength(o.wall, "--wall");
+  requireLength(o.spoutRadius, "--spout-radius");
+  if (!o.pourDirection.allFinite() || o.pourDirection.norm() < 1e-12)
+    throw InputError("invalid parameter: --pour-direction must be a non-zero vector X,Y,Z");
+  if (o.removability.samplesPerPiece < 1 || o.removability.samplesPerPiece > 10000000)
+    throw InputError("invalid parameter: removability samples per piece must be in [1, 1e7]");
+}
+
+MoldSettings resolveMoldOptions(const MoldOptions& o, double longestSide) {
+  const double size = longestSide > 0.0 ? longestSide : 1.0;
+  MoldSettings s;
+  s.wall = o.wall.value_or(0.05 * size);
+  s.spout = o.spout;
+  s.spoutRadius = o.spoutRadius.value_or(0.02 * size);
+  s.pourDirection = o.pourDirection.normalized();
+  s.removability = o.removability;
+  return s;
+}
+
+RemovabilityResult moldRemovability(const std::vector<TriMesh>& pieces, const std::vector<TriMesh>& parts,
+                                    const std::vector<Vec3>& directions, const RemovabilityOptions& options,
+                                    const Progress& progress) {
+  TriMesh cast;
+  std::vector<int> owner;
+  for (int i = 0; i < static_cast<int>(parts.size()); ++i) {
+    const int base = cast.numVertices();
+    cast.V.insert(cast.V.end(), parts[i].V.begin(), parts[i].V.end());
+    for (const Face& t : parts[i].F) cast.F.push_back({t[0] + base, t[1] + base, t[2] + base});
+    owner.insert(owner.end(), parts[i].F.size(), i);
+  }
+  return analyzeRemovability(pieces, directions, cast, owner, options, progress);
+}
+
+MoldResult moldParts(const std::vector<TriMesh>& parts, const std::vector<Vec3>& directions,
+                     const MoldSettings& settings, const Progress& progress) {
+  MoldResult r;
+  r.settings = settings;
+  const int count = static_cast<int>(parts.size());
+  // The spout goes where the cast is highest along the pouring direction.
+  int spoutPart = -1;
+  Vec3 spoutAt = Vec3::Zero();
+  double highest = -1e300;
+  if (settings.spout)
+    for (int i = 0; i < count; ++i)
+      for (const Vec3& p : parts[i].V)
+        if (settings.pourDirection.dot(p) > highest) highest = settings.pourDirection.dot(p), spoutPart = i, spoutAt = p;
+
+  // 1. The block over each part, in input coordinates.
+  std::vector<TriMesh> surfaces(count), blocks(count);
+  r.pieces.resize(count);
+  Vec3 lo = Vec3::Constant(1e300), hi = Vec3::Constant(-1e300);
+  for (int i = 0; i < count; ++i) {
+    progress.checkCancel();
+    MoldPiece& piece = r.pieces[i];
+    piece.frame = fabricationFrame(parts[i], directions[i]);
+    surfaces[i] = toFrame(parts[i], piece.frame);
+    piece.backHeight = piece.frame.extent.z() + settings.wall;
+    TriMesh block = moldBlock(surfaces[i], piece.backHeight);
+    // CGAL's corefinement needs valid solids (it may crash on degenerate faces).
+    const SolidReport valid = checkSolid(block);
+    if (!valid.ok()) piece.carveProblem = "block is not a valid solid (" + valid.problem + "), not cut";
+    if (i == spoutPart && !valid.ok()) piece.spoutProblem = piece.carveProblem;
+    if (i == spoutPart && valid.ok()) {
+      piece.spoutAt = spoutAt;
+      if (auto cut = cutSpout(block, surfaces[i], piece.frame.toFrame(spoutAt), settings.spoutRadius,
+                              piece.backHeight, &piece.spoutProblem)) {
+        block = std::move(*cut);
+        piece.spout = true;
+      }
+    }
+    for (Vec3& p : block.V) p = piece.frame.toInput(p), lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
+    blocks[i] = std::move(block);
+  }
+  progress.report("mold: pieces", 0.1);
+
+  // 2. Where the blocks of parts with converging directions overlap, the
+  // material can belong to one piece only. Pieces are carved in order of
+  // cavity area, largest first: each keeps what no earlier piece sweeps
+  // through on its way out (its block extended along its direction past the
+  // whole mold). Then every earlier piece's path is clear of the later ones,
+  // so the pieces come off in this order unless the cast itself is in a
+  // piece's way (a face not ray-accessible, Sec 9.1). Such a piece can never
+  // come off, so it is carved last, where it stands in no other piece's way.
+  std::vector<char> castBlocked(count, 0);
+  for (const Blocking& b : moldRemovability(blocks, parts, directions, settings.removability, progress).blocking)
+    if (b.by < 0) castBlocked[b.piece] = 1;
+  std::vector<double> area(count, 0.0);
+  for (int i = 0; i < count; ++i)
+    for (int f = 0; f < parts[i].numFaces(); ++f) area[i] += faceArea(parts[i], f);
+  std::vector<int> order(count);
+  for (int i = 0; i < count; ++i) order[i] = i;
+  std::stable_sort(order.begin(), order.end(), [&](int a, int b) {
+    return castBlocked[a] != castBlocked[b] ? castBlocked[a] < castBlocked[b] : area[a] > area[b];
+  });
+  // A carving that leaves a piece invalid once rounded to float (slivers where
+  // the sweep meets a smooth seam at a grazing angle) is redone with a
+  // larger margin; the margin a piece got is its clearance.
+  const double diagonal = (hi - lo).norm();
+  constexpr double kCoverageTolerance = 1e-5;  // a cavity face this close to its piece's surface still bounds it
+  const double margins[] = {kSweepLift * diagonal, 4 * kSweepLift * diagonal, 16 * kSweepLift * diagonal};
+  std::vector<std::vector<Sweep>> sweeps(std::size(margins));
+  for (int rank = 0; rank < count; ++rank) {
+    const int j = order[rank];
+    MoldPiece& piece = r.pieces[j];
+    piece.carveRank = rank;
+    std::vector<int> earlier(order.begin(), order.begin() + rank);
+    for (size_t attempt = 0; attempt < std::size(margins); ++attempt) {
+      if (sweeps[attempt].empty())
+        sweeps[attempt] = makeSweeps(surfaces, r.pieces, lo, hi, settings.wall, margins[attempt]);
+      std::string problem = piece.carveProblem;
+      TriMesh solid = problem.empty() ? carve(blocks[j], earlier, sweeps[attempt], diagonal, progress, &problem)
+                                      : blocks[j];
+      solid = roundedToFloat(solid);
+      piece.solidCheck = checkSolid(solid);
+      piece.solid = std::move(solid);
+      piece.clearance = margins[attempt];
+      if (!problem.empty()) piece.carveProblem = problem;
+      if (piece.solidCheck.ok() || !piece.carveProblem.empty() || rank == 0) break;
+    }
+    piece.cavityCoverage = cavityCoverage(parts[j], piece.solid, kCoverageTolerance * diagonal);
+    progress.report("mold: pieces", 0.1 + 0.9 * (rank + 1) / count);
+  }
+  progress.checkCancel();
+
+  std::vector<TriMesh> solids;
+  for (const MoldPiece& p : r.pieces) solids.push_back(p.solid);
+  r.removability = moldRemovability(solids, parts, directions, settings.removability, progress);
+  return r;
+}
+
+}  // namespace parting

@@ -1,0 +1,27 @@
+// `parting check` on the outputs of --process mold (core/mold_output.h), from
+// the files alone: each mold piece is a valid solid (core/solid_check.h), and
+// the removal analysis (core/removability.h) run again on the written pieces,
+// the part files (the cast) and the directions of result.json gives the
+// verdict result.json states. A mold that does not come apart passes when
+// result.json says so: the check verifies that the user is told the truth;
+// `parting segment --require-removable` is what insists on removability.
+#pragma once
+
+#include "core/check.h"
+
+#include <nlohmann/json.hpp>
+
+#include <string>
+#include <vector>
+
+namespace parting {
+
+/// The "solid" item of one part's piece; `entry` is result.json's parts[i].
+CheckItem checkMoldPiece(const nlohmann::json& entry, const std::string& dir);
+
+/// The global "removal" item. `result` is result.json, `parts` the part files
+/// as read, `directions` their directions.
+CheckItem checkMoldRemoval(const nlohmann::json& result, const std::vector<TriMesh>& parts,
+                           const std::vector<Vec3>& directions, const std::string& dir, const Progress& progress = {});
+
+}  // namespace parting

@@ -1,0 +1,65 @@
+#include "core/mold_output.h"
+
+#include "core/mesh_io.h"
+
+#include <cstdio>
+#include <filesystem>
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+namespace parting {
+
+namespace {
+
+json vec(const Vec3& v) { return json::array({v.x(), v.y(), v.z()}); }
+
+json pieceJson(int id, const MoldPiece& p) {
+  json j = {{"solid", moldFileName(id, "stl")},
+            {"solid_obj", moldFileName(id, "obj")},
+            {"frame", frameToJson(p.frame)},
+            {"back_height", p.backHeight},
+            {"spout", p.spout},
+            {"carve_rank", p.carveRank},
+            {"clearance", p.clearance},
+            {"cavity_coverage", p.cavityCoverage},
+            {"solid_check", p.solidCheck.toJson()}};
+  if (p.spout || !p.spoutProblem.empty()) j["spout_at"] = vec(p.spoutAt);
+  if (!p.spoutProblem.empty()) j["spout_problem"] = p.spoutProblem;
+  if (!p.carveProblem.empty()) j["carve_problem"] = p.carveProblem;
+  return j;
+}
+
+}  // namespace
+
+std::string moldFileName(int id, const std::string& kind) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "mold_%02d.%s", id, kind.c_str());
+  return buf;
+}
+
+std::vector<json> writeMoldFiles(const std::string& dirName, const MoldResult& mold, const std::string& units,
+                                 json* summary) {
+  const fs::path dir(dirName);
+  std::vector<json> parts;
+  for (int id = 0; id < static_cast<int>(mold.pieces.size()); ++id) {
+    const MoldPiece& p = mold.pieces[id];
+    writeStl((dir / moldFileName(id, "stl")).string(), p.solid);
+    writeObj((dir / moldFileName(id, "obj")).string(), p.solid);
+    parts.push_back(pieceJson(id, p));
+  }
+  const MoldSettings& s = mold.settings;
+  *summary = {{"wall", s.wall},
+              {"spout", s.spout},
+              {"spout_radius", s.spoutRadius},
+              {"pour_direction", vec(s.pourDirection)},
+              {"units", units},
+              {"coordinates", "mold_NN.stl/.obj are in input coordinates, assembled around the cast; each piece "
+                              "comes off along its part's direction (frame z)"},
+              {"complete", mold.complete()},
+              {"min_cavity_coverage", kMinCavityCoverage},
+              {"removability", mold.removability.toJson()}};
+  return parts;
+}
+
+}  // namespace parting

@@ -1,0 +1,226 @@
+// Mold pieces (core/mold.h), the removal analysis (core/removability.h) and
+// the solids they rest on (core/height_field_solid.h), on constructed cases
+// whose answers are known.
+#include "core/height_field_solid.h"
+#include "core/mesh_io.h"
+#include "core/mold.h"
+#include "core/mold_check.h"
+#include "core/solid_check.h"
+#include "tests/support.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <fstream>
+
+using namespace parting;
+
+namespace {
+
+// A regular grid patch origin + s*a + t*b, s, t in [0, 1], n x n quads; faces
+// counter-clockwise seen from a x b.
+TriMesh gridPatch(const Vec3& origin, const Vec3& a, const Vec3& b, int n) {
+  TriMesh m;
+  for (int j = 0; j <= n; ++j)
+    for (int i = 0; i <= n; ++i) m.V.push_back(origin + a * (double(i) / n) + b * (double(j) / n));
+  const auto id = [n](int i, int j) { return j * (n + 1) + i; };
+  for (int j = 0; j < n; ++j)
+    for (int i = 0; i < n; ++i) {
+      m.F.push_back({id(i, j), id(i + 1, j), id(i + 1, j + 1)});
+      m.F.push_back({id(i, j), id(i + 1, j + 1), id(i, j + 1)});
+    }
+  return m;
+}
+
+double totalVolume(const MoldResult& r) {
+  double v = 0.0;
+  for (const MoldPiece& p : r.pieces) v += p.solidCheck.volume;
+  return v;
+}
+
+bool blocks(const RemovabilityResult& r, int piece, int by) {
+  for (const Blocking& b : r.blocking)
+    if (b.piece == piece && b.by == by) return true;
+  return false;
+}
+
+// The two halves of a sphere, split at the equator.
+std::vector<TriMesh> sphereHalves() {
+  const TriMesh sphere = test::makeSphere(16, 32);
+  std::vector<TriMesh> halves(2);
+  for (int h = 0; h < 2; ++h) {
+    halves[h].V = sphere.V;
+    for (int f = 0; f < sphere.numFaces(); ++f) {
+      const double z = (sphere.V[sphere.F[f][0]] + sphere.V[sphere.F[f][1]] + sphere.V[sphere.F[f][2]]).z();
+      if ((z > 0) == (h == 0)) halves[h].F.push_back(sphere.F[f]);
+    }
+  }
+  return halves;
+}
+
+}  // namespace
+
+TEST(HeightFieldSolid, MoldBlockOverAHemisphereIsTheCylinderMinusTheDome) {
+  const TriMesh dome = test::makeHemisphere(16, 64);
+  const double back = 1.5;
+  const TriMesh block = moldBlock(dome, back);
+  const SolidReport r = checkSolid(block);
+  ASSERT_TRUE(r.ok()) << r.problem;
+  // Polygon of 64 sides: area 64/2 sin(2pi/64) of the unit circle's pi.
+  const double disc = 32.0 * std::sin(2.0 * M_PI / 64.0);
+  const double expected = disc * back - 2.0 / 3.0 * M_PI;
+  EXPECT_NEAR(r.volume, expected, 0.01 * expected);
+  // The back is triangulated on the boundary only: no copies of interior vertices.
+  EXPECT_EQ(block.numVertices(), dome.numVertices() + 64);
+}
+
+TEST(HeightFieldSolid, VerticalFacesDoNotMakeTheFlatSideDegenerate) {
+  // A mesa: a square ring at z = 0 around a plateau at z = 0.5 with vertical
+  // sides (d.n = 0 there). Flattening its faces would give zero-area faces.
+  TriMesh m;
+  const double outer[4][2] = {{0, 0}, {3, 0}, {3, 3}, {0, 3}}, inner[4][2] = {{1, 1}, {2, 1}, {2, 2}, {1, 2}};
+  for (const auto& p : outer) m.V.emplace_back(p[0], p[1], 0.0);   // o: 0..3
+  for (const auto& p : inner) m.V.emplace_back(p[0], p[1], 0.0);   // b: 4..7
+  for (const auto& p : inner) m.V.emplace_back(p[0], p[1], 0.5);   // t: 8..11
+  for (int k = 0; k < 4; ++k) {
+    const int o0 = k, o1 = (k + 1) % 4, b0 = 4 + k, b1 = 4 + (k + 1) % 4, t0 = 8 + k, t1 = 8 + (k + 1) % 4;
+    m.F.push_back({o0, o1, b1});
+    m.F.push_back({o0, b1, b0});
+    m.F.push_back({b0, b1, t1});  // vertical side, facing away from the plateau
+    m.F.push_back({b0, t1, t0});
+  }
+  m.F.push_back({8, 9, 10});
+  m.F.push_back({8, 10, 11});
+  const SolidReport stock = checkSolid(millStock(m, -0.5)), mold = checkSolid(moldBlock(m, 1.0));
+  EXPECT_TRUE(stock.ok()) << stock.problem;
+  EXPECT_TRUE(mold.ok()) << mold.problem;
+  EXPECT_NEAR(stock.volume, 9 * 0.5 + 0.5, 1e-9);  // the slab under the ring, and the plateau
+  EXPECT_NEAR(mold.volume, 9 * 1.0 - 0.5, 1e-9);
+}
+
+TEST(Removability, TwoHemisphericalPiecesComeApart) {
+  const std::vector<TriMesh> halves = sphereHalves();
+  MoldSettings s = resolveMoldOptions({}, 2.0);
+  s.spout = false;
+  const MoldResult r = moldParts(halves, {Vec3::UnitZ(), -Vec3::UnitZ()}, s);
+  ASSERT_EQ(r.pieces.size(), 2u);
+  for (const MoldPiece& p : r.pieces) EXPECT_TRUE(p.solidCheck.ok()) << p.solidCheck.problem;
+  EXPECT_TRUE(r.removability.removable);
+  EXPECT_EQ(r.removability.order.size(), 2u);
+  EXPECT_TRUE(r.removability.blocking.empty()) << r.removability.toJson().dump();
+}
+
+TEST(Removability, SwappedDirectionsLockTheHalvesInTheCast) {
+  // Each half pulled towards the other: its block sits inside the cast's other half.
+  const std::vector<TriMesh> halves = sphereHalves();
+  const std::vector<Vec3> pulls = {-Vec3::UnitZ(), Vec3::UnitZ()};
+  MoldSettings s = resolveMoldOptions({}, 2.0);
+  s.spout = false;
+  const MoldResult r = moldParts(halves, pulls, s);
+  EXPECT_FALSE(r.removability.removable);
+  EXPECT_TRUE(blocks(r.removability, 0, -1)) << "the cast stands in the way of both halves";
+  EXPECT_TRUE(blocks(r.removability, 1, -1));
+  EXPECT_FALSE(r.removability.explain().empty());
+  EXPECT_NE(r.removability.explain()[0].find("the cast"), std::string::npos) << r.removability.explain()[0];
+}
+
+TEST(Removability, FacingBlocksInterlockAndAnOrderIsFoundWhenOneExists) {
+  // A at x in [0,1] pulled +x runs into B at x in [2,3]; B pulled -x runs into A.
+  const TriMesh a = test::makeBox(1, 1, 1);
+  TriMesh b = test::makeBox(1, 1, 1);
+  for (Vec3& p : b.V) p.x() += 2.0;
+  const TriMesh noCast;
+  const RemovabilityResult locked = analyzeRemovability({a, b}, {Vec3::UnitX(), -Vec3::UnitX()}, noCast, {});
+  EXPECT_FALSE(locked.removable);
+  EXPECT_TRUE(blocks(locked, 0, 1));
+  EXPECT_TRUE(blocks(locked, 1, 0));
+  EXPECT_EQ(locked.stuck.size(), 2u);
+  // B pulled up instead: B first, then A.
+  const RemovabilityResult ordered = analyzeRemovability({a, b}, {Vec3::UnitX(), Vec3::UnitZ()}, noCast, {});
+  EXPECT_TRUE(ordered.removable);
+  EXPECT_EQ(ordered.order, (std::vector<int>{1, 0}));
+  // Overlapping solids: samples of each lie inside the other.
+  TriMesh c = test::makeBox(1, 1, 1);
+  for (Vec3& p : c.V) p += Vec3(0.5, 0.25, 0.25);
+  const RemovabilityResult overlap = analyzeRemovability({a, c}, {Vec3::UnitZ(), -Vec3::UnitZ()}, noCast, {});
+  ASSERT_FALSE(overlap.blocking.empty());
+  EXPECT_TRUE(overlap.blocking[0].overlap);
+}
+
+TEST(Mold, BlocksThatOverlapAreCarvedApartAndComeOff) {
+  // A floor (pulled up) and a wall leaning back at 135 degrees (pulled along
+  // its normal): the wall's block reaches over the floor's near the seam.
+  // Carving gives that wedge to one piece; both then come off.
+  const int n = 8;
+  const TriMesh floor = gridPatch(Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(0, 1, 0), n);
+  const TriMesh wall = gridPatch(Vec3(0, 0, 0), Vec3(0, 1, 0), Vec3(-1, 0, 1), n);  // faces (1, 0, 1)
+  MoldOptions o;
+  o.wall = 0.25;
+  o.spout = false;
+  const std::vector<Vec3> pulls = {Vec3::UnitZ(), Vec3(1, 0, 1).normalized()};
+  const MoldResult r = moldParts({floor, wall}, pulls, resolveMoldOptions(o, 1.0));
+  for (const MoldPiece& p : r.pieces) EXPECT_TRUE(p.solidCheck.ok()) << p.solidCheck.problem;
+  EXPECT_TRUE(r.complete()) << r.pieces[0].cavityCoverage << " " << r.pieces[1].cavityCoverage;
+  EXPECT_TRUE(r.removability.removable) << r.removability.toJson().dump();
+  // Uncarved, the blocks (0.25 deep over areas 1 and sqrt 2) overlap by the wedge at the seam.
+  const double blocks = 0.25 * (1.0 + std::sqrt(2.0));
+  EXPECT_LT(totalVolume(r), blocks - 0.01);
+  EXPECT_GT(totalVolume(r), blocks - 0.25 * 0.25);
+  // The raw blocks, analysed as they are, do not come apart: they overlap.
+  std::vector<TriMesh> raw;
+  for (int i = 0; i < 2; ++i) {
+    const FabricationFrame f = fabricationFrame(i == 0 ? floor : wall, pulls[i]);
+    TriMesh b = moldBlock(toFrame(i == 0 ? floor : wall, f), f.extent.z() + 0.25);
+    for (Vec3& p : b.V) p = f.toInput(p);
+    raw.push_back(b);
+  }
+  const RemovabilityResult rawResult = moldRemovability(raw, {floor, wall}, pulls, {});
+  EXPECT_FALSE(rawResult.removable);
+}
+
+TEST(Mold, AnInsideCornerIsReportedIncomplete) {
+  // A floor (pulled up) and a wall (pulled along +x) meeting at an inside
+  // corner: the wall's block lies wholly in the floor's path and the floor's
+  // in the wall's, so whichever piece is carved second loses its cavity. The
+  // mold must say so, not pass it off as complete.
+  const int n = 8;
+  const TriMesh floor = gridPatch(Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(0, 1, 0), n);
+  const TriMesh wall = gridPatch(Vec3(0, 0, 0), Vec3(0, 1, 0), Vec3(0, 0, 1), n);
+  MoldOptions o;
+  o.wall = 0.25;
+  o.spout = false;
+  const MoldResult r = moldParts({floor, wall}, {Vec3::UnitZ(), Vec3::UnitX()}, resolveMoldOptions(o, 1.0));
+  EXPECT_FALSE(r.complete());
+  const double worst = std::min(r.pieces[0].cavityCoverage, r.pieces[1].cavityCoverage);
+  EXPECT_LT(worst, kMinCavityCoverage);
+}
+
+TEST(Mold, SpoutOpensTheHighestPieceAtTheTop) {
+  const std::vector<TriMesh> halves = sphereHalves();
+  MoldSettings with = resolveMoldOptions({}, 2.0);
+  MoldSettings without = with;
+  without.spout = false;
+  const MoldResult a = moldParts(halves, {Vec3::UnitZ(), -Vec3::UnitZ()}, with);
+  const MoldResult b = moldParts(halves, {Vec3::UnitZ(), -Vec3::UnitZ()}, without);
+  ASSERT_TRUE(a.pieces[0].spout) << a.pieces[0].spoutProblem;
+  EXPECT_FALSE(a.pieces[1].spout);
+  EXPECT_TRUE(a.pieces[0].solidCheck.ok()) << a.pieces[0].solidCheck.problem;
+  EXPECT_NEAR(a.pieces[0].spoutAt.z(), 1.0, 1e-9);
+  // The hole takes about pi r^2 (wall + the dome's top) out of the piece.
+  const double r = with.spoutRadius, lost = b.pieces[0].solidCheck.volume - a.pieces[0].solidCheck.volume;
+  EXPECT_GT(lost, 0.8 * M_PI * r * r * with.wall);
+  EXPECT_TRUE(a.removability.removable);
+}
+
+TEST(Mold, RejectsAbsurdParameters) {
+  MoldOptions o;
+  o.wall = -1.0;
+  EXPECT_THROW(validateMoldOptions(o), InputError);
+  o = {};
+  o.pourDirection = Vec3::Zero();
+  EXPECT_THROW(validateMoldOptions(o), InputError);
+  o = {};
+  o.spoutRadius = std::nan("");
+  EXPECT_THROW(validateMoldOptions(o), InputError);
+  EXPECT_NO_THROW(validateMoldOptions(MoldOptions{}));
+}
