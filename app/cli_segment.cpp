@@ -103,6 +103,8 @@ int runSegment(const SegmentArgs& args) {
 
     PipelineResult result = runPipeline(mesh, constraints, args.options, cli.progress());
     runProcessStage(mesh, result, cli.progress());
+    const std::string notRemovable =
+        args.options.requireRemovable ? requireRemovableMold(mesh, constraints, result, cli.progress()) : "";
     // The built-in model has no file: its copy in the output is what gets checked.
     writeOutputDirectory(args.outDir, mesh, result, /*writeInputCopy=*/args.input.empty());
     const std::string checkedInput = args.input.empty() ? args.outDir + "/input.obj" : args.input;
@@ -115,8 +117,8 @@ int runSegment(const SegmentArgs& args) {
       return kExitFailure;
     }
     if (args.options.requireRemovable && result.mold && !result.mold->removability.removable) {
-      std::fprintf(stderr, "parting: %s: the mold pieces do not come apart (--require-removable); see result.json "
-                           "mold.removability\n", args.outDir.c_str());
+      std::fprintf(stderr, "parting: %s: the mold pieces do not come apart (--require-removable): %s; see "
+                           "result.json mold.removability\n", args.outDir.c_str(), notRemovable.c_str());
       return kExitFailure;
     }
     return result.deformed.failures.empty() ? kExitOk : kExitFailure;

@@ -124,6 +124,7 @@ json totalsJson(const PreparedMesh& mesh, const PipelineResult& r, double hausdo
           {"faces_remeshed", d.remeshedFaces},
           {"repair_rounds", r.repairRounds},
           {"repaired_set_entries", r.repairedEntries},
+          {"removable_rounds", r.removableRounds},
           {"mean_displacement", diag > 0 ? meanDisp / diag : 0.0},
           {"max_displacement", diag > 0 ? maxDisp / diag : 0.0},
           {"hausdorff", hausdorff},

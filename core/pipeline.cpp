@@ -418,6 +418,58 @@ DeformedResult deformAndRemesh(const PreparedMesh& mesh, const std::vector<Candi
 
 namespace {
 
+// The search continued on reduced candidate sets from the current labeling
+// (faces that lost their label's entry relabelled first); a fresh search if
+// that start keeps hard terms. On success the sets, labeling and parts of `r`
+// are replaced and true returned; false (and `r` untouched) when no labeling
+// without hard terms was found.
+bool resegment(const PreparedMesh& mesh, const UserConstraints& constraints, const PipelineOptions& options,
+               std::vector<CandidateSet> sets, int round, const char* stage, const Progress& progress,
+               PipelineResult& r) {
+  SegmentResult next;
+  {
+    const StageTimer timer(&r.times, stage);
+    const SegmentationProblem problem = makeProblem(mesh, sets, constraints, options);
+    AlphaExpansionSolver solver(problem);
+    solver.setLabeling(relabelRemoved(mesh.topology, sets, r.segmentation.labels), options.seed + round);
+    solver.run(progress);
+    solver.removeLabels(progress, std::max<int64_t>(256, solver.stats().expansionsRun));
+    next = {solver.labels(), solver.energy(), 0, solver.stats()};
+    if (next.energy.hard > 0) {  // stuck from this start: search afresh on the smaller sets
+      SegmentOptions sopt;
+      sopt.restarts = options.restarts;
+      sopt.seed = options.seed + round + 1;
+      sopt.threads = options.threads;
+      next = segment(problem, sopt, progress);
+    }
+  }
+  if (next.energy.hard > 0) return false;  // keep the emitted-able result we have
+  r.sets = std::move(sets);
+  r.segmentation = std::move(next);
+  r.deformed = deformAndRemesh(mesh, r.sets, r.segmentation.labels, constraints, options, progress, &r.times);
+  return true;
+}
+
+// The labels to bar when the mold does not come apart: those of the stuck
+// pieces the cast blocks (the cause no order can fix), else that of the
+// smallest stuck piece.
+std::vector<int> labelsToBar(const PipelineResult& r) {
+  const RemovabilityResult& rem = r.mold->removability;
+  std::vector<int> labels;
+  for (const Blocking& b : rem.blocking)
+    if (b.by < 0 && std::find(rem.stuck.begin(), rem.stuck.end(), b.piece) != rem.stuck.end())
+      labels.push_back(r.deformed.parts[b.piece].label);
+  if (labels.empty() && !rem.stuck.empty()) {
+    int smallest = rem.stuck[0];
+    for (const int p : rem.stuck)
+      if (r.deformed.parts[p].faces.size() < r.deformed.parts[smallest].faces.size()) smallest = p;
+    labels.push_back(r.deformed.parts[smallest].label);
+  }
+  std::sort(labels.begin(), labels.end());
+  labels.erase(std::unique(labels.begin(), labels.end()), labels.end());
+  return labels;
+}
+
 void repairFailingParts(const PreparedMesh& mesh, const UserConstraints& constraints, const PipelineOptions& options,
                         const Progress& progress, PipelineResult& r) {
   // Sec 6.4's remeshing is the paper's last resort; it fails where a flipped
@@ -434,27 +486,7 @@ void repairFailingParts(const PreparedMesh& mesh, const UserConstraints& constra
     const int64_t removed = removeFlippedEntries(sets, r.deformed, bad, mesh.areas);
     if (removed == 0) return;
     progress.report("repair", double(round + 1) / options.repairRounds);
-    SegmentResult next;
-    {
-      const StageTimer timer(&r.times, "segmentation (repair)");
-      const SegmentationProblem problem = makeProblem(mesh, sets, constraints, options);
-      AlphaExpansionSolver solver(problem);
-      solver.setLabeling(relabelRemoved(mesh.topology, sets, r.segmentation.labels), options.seed + round);
-      solver.run(progress);
-      solver.removeLabels(progress, std::max<int64_t>(256, solver.stats().expansionsRun));
-      next = {solver.labels(), solver.energy(), 0, solver.stats()};
-      if (next.energy.hard > 0) {  // stuck from this start: search afresh on the smaller sets
-        SegmentOptions sopt;
-        sopt.restarts = options.restarts;
-        sopt.seed = options.seed + round + 1;
-        sopt.threads = options.threads;
-        next = segment(problem, sopt, progress);
-      }
-    }
-    if (next.energy.hard > 0) return;  // keep the emitted-able result we have
-    r.sets = std::move(sets);
-    r.segmentation = std::move(next);
-    r.deformed = deformAndRemesh(mesh, r.sets, r.segmentation.labels, constraints, options, progress, &r.times);
+    if (!resegment(mesh, constraints, options, std::move(sets), round, "segmentation (repair)", progress, r)) return;
     r.repairRounds = round + 1;
     r.repairedEntries += removed;
   }
@@ -517,6 +549,48 @@ PipelineResult runPipeline(const PreparedMesh& mesh, const UserConstraints& cons
   r.deformed = deformAndRemesh(mesh, r.sets, r.segmentation.labels, constraints, options, progress, &r.times);
   repairFailingParts(mesh, constraints, options, progress, r);
   return r;
+}
+
+std::string requireRemovableMold(const PreparedMesh& mesh, const UserConstraints& constraints, PipelineResult& r,
+                                 const Progress& progress) {
+  if (r.options.process != Process::Mold || !r.mold || r.mold->removability.removable) return "";
+  // A round that ends without a removable mold is not kept: the result before
+  // the rounds passed its checks, a later one need not (parts it had to give
+  // up may deviate more).
+  PipelineResult original = r;
+  const int rounds = std::max(1, r.options.repairRounds);
+  for (int round = 0; round < rounds && !r.mold->removability.removable; ++round) {
+    const std::vector<int> barred = labelsToBar(r);
+    if (barred.empty()) break;
+    std::vector<CandidateSet> sets = r.sets;
+    for (const int label : barred) {
+      sets[label].faces.clear();
+      sets[label].flags.clear();
+      sets[label].area = 0.0;
+    }
+    progress.report("removable", double(round + 1) / rounds);
+    if (!resegment(mesh, constraints, r.options, std::move(sets), 100 + round, "segmentation (removable)", progress,
+                   r)) {
+      const std::string why = "no segmentation without the directions of the blocked pieces (label " +
+                              std::to_string(barred[0]) + (barred.size() > 1 ? ", ..." : "") +
+                              ") meets the hard constraints";
+      r = std::move(original);
+      return why;
+    }
+    repairFailingParts(mesh, constraints, r.options, progress, r);
+    r.removableRounds = round + 1;
+    r.mold.reset();
+    runProcessStage(mesh, r, progress);
+  }
+  if (r.mold->removability.removable) return "";
+  const std::string why = "the pieces still do not come apart after " + std::to_string(r.removableRounds) +
+                          " rounds of barring directions; the result before them is kept";
+  const StageTimes times = r.times;  // the time and the rounds spent trying still count
+  const int tried = r.removableRounds;
+  r = std::move(original);
+  r.times = times;
+  r.removableRounds = tried;
+  return why;
 }
 
 }  // namespace parting

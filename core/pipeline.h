@@ -132,6 +132,8 @@ struct PipelineResult {
   StageTimes times;
   int repairRounds = 0;             ///< rounds that took flipped faces out of failing parts' sets
   int64_t repairedEntries = 0;      ///< set entries taken out by them
+  int removableRounds = 0;          ///< --require-removable: rounds that barred directions (requireRemovableMold),
+                                    ///< also when they failed and the result before them was kept
 };
 
 /// Runs every stage on a prepared mesh.
@@ -144,6 +146,17 @@ PipelineResult runPipeline(const PreparedMesh& mesh, const UserConstraints& cons
 /// runPipeline's callers run it before writing; the writer runs it itself
 /// when the process's result is missing.
 void runProcessStage(const PreparedMesh& mesh, PipelineResult& result, const Progress& progress = {});
+
+/// --require-removable (issue #5): while the mold pieces do not come apart,
+/// the directions (labels) of the stuck pieces the cast blocks -- faces not
+/// ray-accessible along them (Sec 9.1), which no removal order fixes -- or
+/// else of the smallest stuck piece are barred, the search continues from
+/// the current labeling, and the parts and the mold are made again; at most
+/// options.repairRounds rounds (at least one). Returns why it gave up (and
+/// restores the result it was given), or an empty string when the result
+/// comes apart (or the run is not a mold run).
+std::string requireRemovableMold(const PreparedMesh& mesh, const UserConstraints& constraints, PipelineResult& result,
+                                 const Progress& progress = {});
 
 /// Throws InputError unless `dir` is absent, an empty directory, or an earlier
 /// parting output (has a parting-result result.json): the only things

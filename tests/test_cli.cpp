@@ -202,6 +202,26 @@ TEST(Cli, MoldProcessOnARealMesh) {
   EXPECT_NE(lie.find("removal"), std::string::npos) << lie;
 }
 
+// --require-removable on a scan whose first mold does not come apart (two
+// pieces of bimba at 200 directions are blocked by the cast): barring their
+// directions yields one that does, and the run says how many rounds it took.
+TEST(Cli, RequireRemovableFindsAMoldThatComesApart) {
+  const auto mesh = test::sharedMesh("bimba.ply");
+  if (!mesh) GTEST_SKIP() << "../shared/meshes/bimba.ply not present";
+  const std::string dir = test::scratchDir("cli_removable");
+  std::string output;
+  const int rc = test::runCommand(exe() + " segment '" + *mesh + "' -o '" + dir +
+                                      "/out' --directions 200 --restarts 2 --require-removable",
+                                  &output);
+  ASSERT_EQ(rc, 0) << output;
+  std::ifstream in(dir + "/out/result.json");
+  const nlohmann::json result = nlohmann::json::parse(in);
+  EXPECT_TRUE(result["mold"]["removability"]["removable"].get<bool>()) << result["mold"]["removability"];
+  EXPECT_GE(result["totals"]["removable_rounds"].get<int>(), 1) << "the first mold already came apart: the test "
+                                                                   "no longer exercises the rounds";
+  EXPECT_NE(output.find("come off in the order"), std::string::npos) << output;
+}
+
 TEST(Cli, CheckRejectsATamperedOutput) {
   const auto mesh = test::sharedMesh("spot.ply");
   if (!mesh) GTEST_SKIP() << "../shared/meshes/spot.ply not present";
