@@ -4,12 +4,12 @@
 #include "core/height_field_solid.h"
 #include "core/mesh_io.h"
 
-#include <CGAL/Exact_predicates_exact_constructions_kernel.h>
-#include <CGAL/Polygon_mesh_processing/corefinement.h>
 #include <CGAL/AABB_traits.h>
 #include <CGAL/AABB_tree.h>
 #include <CGAL/AABB_triangle_primitive.h>
+#include <CGAL/Exact_predicates_exact_constructions_kernel.h>
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/Polygon_mesh_processing/corefinement.h>
 #include <CGAL/Surface_mesh.h>
 #include <CGAL/Surface_mesh_simplification/Policies/Edge_collapse/Bounded_normal_change_placement.h>
 #include <CGAL/Surface_mesh_simplification/Policies/Edge_collapse/Edge_length_cost.h>
@@ -17,10 +17,7 @@
 #include <CGAL/Surface_mesh_simplification/Policies/Edge_collapse/Midpoint_placement.h>
 #include <CGAL/Surface_mesh_simplification/edge_collapse.h>
 
-#include <atomic>
 #include <cmath>
-#include <map>
-
 
 namespace parting {
 
@@ -96,9 +93,8 @@ TriMesh collapseShortEdges(const TriMesh& m, double tolerance) {
   return out;
 }
 
-// The share of `part`'s area whose faces still bound `piece` (their
-// centroids lie on its surface, within `tolerance`): less than all of it when
-// carving took away some of the cavity.
+}  // namespace
+
 double cavityCoverage(const TriMesh& part, const TriMesh& piece, double tolerance) {
   using Simple = CGAL::Exact_predicates_inexact_constructions_kernel;
   using Triangle = Simple::Triangle_3;
@@ -118,6 +114,8 @@ double cavityCoverage(const TriMesh& part, const TriMesh& piece, double toleranc
   }
   return total > 0.0 ? covered / total : 1.0;
 }
+
+namespace {
 
 // A closed prism of `segments` sides around the vertical axis through (x, y),
 // from z0 up to z1, outward faces.
@@ -298,12 +296,15 @@ RemovabilityResult moldRemovability(const std::vector<TriMesh>& pieces, const st
   return analyzeRemovability(pieces, directions, cast, owner, options, progress);
 }
 
-MoldResult moldParts(const std::vector<TriMesh>& parts, const std::vector<Vec3>& directions,
-                     const MoldSettings& settings, const Progress& progress) {
-  MoldResult r;
-  r.settings = settings;
+namespace {
+
+// The block over each part (input coordinates, the spout cut into the one
+// over the cast's highest point along the pouring direction); fills each
+// piece's frame, back height and problems, and the blocks' bounding box.
+std::vector<TriMesh> buildBlocks(const std::vector<TriMesh>& parts, const std::vector<Vec3>& directions,
+                                 const MoldSettings& settings, const Progress& progress, MoldResult& r,
+                                 std::vector<TriMesh>& surfaces, Vec3& lo, Vec3& hi) {
   const int count = static_cast<int>(parts.size());
-  // The spout goes where the cast is highest along the pouring direction.
   int spoutPart = -1;
   Vec3 spoutAt = Vec3::Zero();
   double highest = -1e300;
@@ -311,11 +312,9 @@ MoldResult moldParts(const std::vector<TriMesh>& parts, const std::vector<Vec3>&
     for (int i = 0; i < count; ++i)
       for (const Vec3& p : parts[i].V)
         if (settings.pourDirection.dot(p) > highest) highest = settings.pourDirection.dot(p), spoutPart = i, spoutAt = p;
-
-  // 1. The block over each part, in input coordinates.
-  std::vector<TriMesh> surfaces(count), blocks(count);
-  r.pieces.resize(count);
-  Vec3 lo = Vec3::Constant(1e300), hi = Vec3::Constant(-1e300);
+  std::vector<TriMesh> blocks(count);
+  surfaces.assign(count, {});
+  lo = Vec3::Constant(1e300), hi = Vec3::Constant(-1e300);
   for (int i = 0; i < count; ++i) {
     progress.checkCancel();
     MoldPiece& piece = r.pieces[i];
@@ -338,16 +337,16 @@ MoldResult moldParts(const std::vector<TriMesh>& parts, const std::vector<Vec3>&
     for (Vec3& p : block.V) p = piece.frame.toInput(p), lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
     blocks[i] = std::move(block);
   }
-  progress.report("mold: pieces", 0.1);
+  return blocks;
+}
 
-  // 2. Where the blocks of parts with converging directions overlap, the
-  // material can belong to one piece only. Pieces are carved in order of
-  // cavity area, largest first: each keeps what no earlier piece sweeps
-  // through on its way out (its block extended along its direction past the
-  // whole mold). Then every earlier piece's path is clear of the later ones,
-  // so the pieces come off in this order unless the cast itself is in a
-  // piece's way (a face not ray-accessible, Sec 9.1). Such a piece can never
-  // come off, so it is carved last, where it stands in no other piece's way.
+// The carving order: largest cavity first, pieces the cast blocks (faces not
+// ray-accessible along their direction, Sec 9.1) last: they can never come
+// off, and carved last they stand in no other piece's way.
+std::vector<int> carvingOrder(const std::vector<TriMesh>& parts, const std::vector<Vec3>& directions,
+                              const std::vector<TriMesh>& blocks, const MoldSettings& settings,
+                              const Progress& progress) {
+  const int count = static_cast<int>(parts.size());
   std::vector<char> castBlocked(count, 0);
   for (const Blocking& b : moldRemovability(blocks, parts, directions, settings.removability, progress).blocking)
     if (b.by < 0) castBlocked[b.piece] = 1;
@@ -359,30 +358,51 @@ MoldResult moldParts(const std::vector<TriMesh>& parts, const std::vector<Vec3>&
   std::stable_sort(order.begin(), order.end(), [&](int a, int b) {
     return castBlocked[a] != castBlocked[b] ? castBlocked[a] < castBlocked[b] : area[a] > area[b];
   });
-  // A carving that leaves a piece invalid once rounded to float (slivers where
-  // the sweep meets a smooth seam at a grazing angle) is redone with a
-  // larger margin; the margin a piece got is its clearance.
+  return order;
+}
+
+}  // namespace
+
+MoldResult moldParts(const std::vector<TriMesh>& parts, const std::vector<Vec3>& directions,
+                     const MoldSettings& settings, const Progress& progress) {
+  MoldResult r;
+  r.settings = settings;
+  const int count = static_cast<int>(parts.size());
+  r.pieces.resize(count);
+  std::vector<TriMesh> surfaces;
+  Vec3 lo, hi;
+  const std::vector<TriMesh> blocks = buildBlocks(parts, directions, settings, progress, r, surfaces, lo, hi);
+  progress.report("mold: pieces", 0.1);
+
+  // Where the blocks of parts with converging directions overlap, the
+  // material can belong to one piece only. In the carving order each piece
+  // keeps what no earlier piece sweeps through on its way out (its block
+  // extended along its direction past the whole mold). Then every earlier
+  // piece's path is clear of the later ones, so the pieces come off in this
+  // order unless the cast itself is in a piece's way. A carving that leaves a
+  // piece invalid once rounded to float (slivers where the sweep meets a
+  // smooth seam at a grazing angle) is redone with a larger margin; the
+  // margin a piece got is its clearance.
+  const std::vector<int> order = carvingOrder(parts, directions, blocks, settings, progress);
   const double diagonal = (hi - lo).norm();
-  constexpr double kCoverageTolerance = 1e-5;  // a cavity face this close to its piece's surface still bounds it
   const double margins[] = {kSweepLift * diagonal, 4 * kSweepLift * diagonal, 16 * kSweepLift * diagonal};
   std::vector<std::vector<Sweep>> sweeps(std::size(margins));
   for (int rank = 0; rank < count; ++rank) {
     const int j = order[rank];
     MoldPiece& piece = r.pieces[j];
     piece.carveRank = rank;
-    std::vector<int> earlier(order.begin(), order.begin() + rank);
+    const std::vector<int> earlier(order.begin(), order.begin() + rank);
     for (size_t attempt = 0; attempt < std::size(margins); ++attempt) {
       if (sweeps[attempt].empty())
         sweeps[attempt] = makeSweeps(surfaces, r.pieces, lo, hi, settings.wall, margins[attempt]);
       std::string problem = piece.carveProblem;
-      TriMesh solid = problem.empty() ? carve(blocks[j], earlier, sweeps[attempt], diagonal, progress, &problem)
-                                      : blocks[j];
-      solid = roundedToFloat(solid);
+      const TriMesh solid = roundedToFloat(
+          problem.empty() ? carve(blocks[j], earlier, sweeps[attempt], diagonal, progress, &problem) : blocks[j]);
       piece.solidCheck = checkSolid(solid);
-      piece.solid = std::move(solid);
+      piece.solid = solid;
       piece.clearance = margins[attempt];
       if (!problem.empty()) piece.carveProblem = problem;
-      if (piece.solidCheck.ok() || !piece.carveProblem.empty() || rank == 0) break;
+      if (piece.solidCheck.ok() || !piece.carveProblem.empty() || earlier.empty()) break;
     }
     piece.cavityCoverage = cavityCoverage(parts[j], piece.solid, kCoverageTolerance * diagonal);
     progress.report("mold: pieces", 0.1 + 0.9 * (rank + 1) / count);

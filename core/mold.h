@@ -39,6 +39,10 @@ constexpr double kSweepLift = 1e-4;
 /// incomplete (MoldResult::complete).
 constexpr double kMinCavityCoverage = 0.99;
 
+/// A cavity face whose centroid is this close (fraction of the mold's bbox
+/// diagonal) to its piece's surface still bounds the piece.
+constexpr double kCoverageTolerance = 1e-5;
+
 /// Mold parameters; an unset one takes the default named beside it.
 struct MoldOptions {
   std::optional<double> wall;        ///< material over a piece's highest cavity point (model units);
@@ -100,6 +104,11 @@ struct MoldResult {
 /// made of the parts themselves. Progress stages "mold: ..."; cancellable.
 MoldResult moldParts(const std::vector<TriMesh>& parts, const std::vector<Vec3>& directions,
                      const MoldSettings& settings, const Progress& progress = {});
+
+/// The share of `part`'s area whose faces still bound `piece` (their
+/// centroids lie on its surface within `tolerance`, model units): less than
+/// all of it when carving took away some of the cavity.
+double cavityCoverage(const TriMesh& part, const TriMesh& piece, double tolerance);
 
 /// The removal analysis of given pieces (input coordinates) around the cast
 /// made of `parts` (part i is piece i's cavity). `parting check` runs it on the

@@ -47,6 +47,20 @@ CheckItem checkMoldRemoval(const nlohmann::json& result, const std::vector<TriMe
     }
   }
   if (pieces.size() != parts.size()) return failed("removal", "result.json: pieces and parts differ in number");
+  // Each piece must still mold its part, as result.json's "complete" says.
+  Vec3 lo = Vec3::Constant(1e300), hi = Vec3::Constant(-1e300);
+  for (const TriMesh& p : pieces)
+    for (const Vec3& v : p.V) lo = lo.cwiseMin(v), hi = hi.cwiseMax(v);
+  std::vector<int> incomplete;
+  for (size_t i = 0; i < pieces.size(); ++i)
+    if (cavityCoverage(parts[i], pieces[i], kCoverageTolerance * (hi - lo).norm()) < kMinCavityCoverage)
+      incomplete.push_back(static_cast<int>(i));
+  const bool complete = incomplete.empty();
+  if (summary.value("complete", !complete) != complete)
+    return failed("removal", "result.json says the mold is " + std::string(complete ? "incomplete" : "complete") +
+                                 ", but on the files " +
+                                 (complete ? "every piece molds its part" : "pieces " + joined(incomplete) +
+                                                                              " mold less than 99% of their part"));
   RemovabilityOptions options;
   options.samplesPerPiece = claim.value("samples_per_piece", options.samplesPerPiece);
   if (options.samplesPerPiece < 1 || options.samplesPerPiece > 10000000)
@@ -59,7 +73,8 @@ CheckItem checkMoldRemoval(const nlohmann::json& result, const std::vector<TriMe
   if (claimed != found.removable)
     return failed("removal", "result.json says " + std::string(claimed ? "removable" : "not removable") +
                                  ", but on the files: " + detail);
-  return {"removal", true, detail + (claimed ? "" : "; as result.json says")};
+  if (!complete) detail += "; pieces " + joined(incomplete) + " mold less than 99% of their part";
+  return {"removal", true, detail + (claimed && complete ? "" : "; as result.json says")};
 }
 
 }  // namespace parting

@@ -2,7 +2,8 @@
 // the files alone: each mold piece is a valid solid (core/solid_check.h), and
 // the removal analysis (core/removability.h) run again on the written pieces,
 // the part files (the cast) and the directions of result.json gives the
-// verdict result.json states. A mold that does not come apart passes when
+// verdict result.json states, and every piece still molds its part (cavity
+// coverage, core/mold.h) exactly when result.json says the mold is complete. A mold that does not come apart passes when
 // result.json says so: the check verifies that the user is told the truth;
 // `parting segment --require-removable` is what insists on removability.
 #pragma once
