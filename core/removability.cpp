@@ -143,11 +143,11 @@ RemovabilityResult analyzeRemovability(const std::vector<TriMesh>& pieces, const
   tbb::parallel_for(0, count, [&](int i) {
     const Vec3 d = directions[i].normalized();
     std::vector<Primitive::Id> met;
-    std::map<int, int> crossings;  // owner key -> hits on this ray
+    std::vector<int> keys;  // per hit on this ray: the other piece, or -1 for the cast (reused: no churn per ray)
     for (const Vec3& p : sampleSurface(pieces[i], options.samplesPerPiece)) {
       if (progress.cancelled()) return;
       met.clear();
-      crossings.clear();
+      keys.clear();
       const Kernel::Ray_3 ray(point(p + offset * d), Kernel::Vector_3(d.x(), d.y(), d.z()));
       tree.all_intersected_primitives(ray, std::back_inserter(met));
       for (const Primitive::Id& id : met) {
@@ -158,9 +158,14 @@ RemovabilityResult analyzeRemovability(const std::vector<TriMesh>& pieces, const
         // (the walls of pieces pulled the same way, carved faces two pieces
         // share), not crossed: it neither blocks nor counts for parity.
         if (std::abs(unitNormal[k].dot(p - corner[k])) < touching) continue;
-        ++crossings[o.cast ? -1 : o.id];
+        keys.push_back(o.cast ? -1 : o.id);
       }
-      for (const auto& [key, n] : crossings) {
+      std::sort(keys.begin(), keys.end());
+      for (size_t a = 0, e = 0; a < keys.size(); a = e) {
+        const int key = keys[a];
+        for (e = a; e < keys.size() && keys[e] == key; ++e) {
+        }
+        const size_t n = e - a;
         Blocking& b = hits[i].byPiece[key];
         if (b.samples == 0) b.where = p;
         b.piece = i, b.by = key, ++b.samples;
