@@ -85,7 +85,7 @@ TEST(Cli, SegmentThenCheckOnARealMesh) {
   if (!mesh) GTEST_SKIP() << "../shared/meshes/spot.ply not present";
   const std::string dir = test::scratchDir("cli_spot");
   std::string output;
-  const int rc = test::runCommand(exe() + " segment '" + *mesh + "' -o '" + dir + "/out' --directions 200 --restarts 2 --quiet", &output);
+  const int rc = test::runCommand(exe() + " segment '" + *mesh + "' -o '" + dir + "/out' --directions 200 --restarts 2 --quiet --process surface", &output);
   ASSERT_EQ(rc, 0) << output;
   for (const char* f : {"result.json", "labels.txt", "deformed.obj", "part_00.obj", "part_00.stl"})
     EXPECT_TRUE(fs::exists(dir + "/out/" + f)) << f;
@@ -226,7 +226,7 @@ TEST(Cli, CheckRejectsATamperedOutput) {
   const auto mesh = test::sharedMesh("spot.ply");
   if (!mesh) GTEST_SKIP() << "../shared/meshes/spot.ply not present";
   const std::string dir = test::scratchDir("cli_tamper");
-  ASSERT_EQ(test::runCommand(exe() + " segment '" + *mesh + "' -o '" + dir + "/out' --directions 100 --restarts 1 --quiet"), 0);
+  ASSERT_EQ(test::runCommand(exe() + " segment '" + *mesh + "' -o '" + dir + "/out' --directions 100 --restarts 1 --quiet --process surface"), 0);
   // Drop the last label line: labels.txt no longer covers the input.
   std::ifstream in(dir + "/out/labels.txt");
   std::string all((std::istreambuf_iterator<char>(in)), {});
@@ -240,7 +240,7 @@ TEST(Cli, CheckRejectsATamperedOutput) {
 
 TEST(Cli, SameSeedSameLabels) {
   const std::string dir = test::scratchDir("cli_seed");
-  const std::string common = " segment -q --directions 100 --restarts 2 --seed 7 --threads ";
+  const std::string common = " segment -q --process surface --directions 100 --restarts 2 --seed 7 --threads ";
   ASSERT_EQ(test::runCommand(exe() + common + "1 -o '" + dir + "/a'"), 0);
   ASSERT_EQ(test::runCommand(exe() + common + "2 -o '" + dir + "/b'"), 0);
   std::ifstream a(dir + "/a/labels.txt"), b(dir + "/b/labels.txt");
@@ -267,9 +267,9 @@ TEST(Cli, CtrlCCancelsCleanlyWithoutOutput) {
 TEST(Cli, RerunReplacesTheOutputDirectoryWhole) {
   const std::string dir = test::scratchDir("cli_replace");
   const std::string out = dir + "/out";
-  ASSERT_EQ(test::runCommand(exe() + " segment -q --directions 60 --restarts 1 -o '" + out + "'"), 0);
+  ASSERT_EQ(test::runCommand(exe() + " segment -q --process surface --directions 60 --restarts 1 -o '" + out + "'"), 0);
   writeText(out + "/stale.txt", "from an earlier run");
-  ASSERT_EQ(test::runCommand(exe() + " segment -q --directions 60 --restarts 1 -o '" + out + "'"), 0);
+  ASSERT_EQ(test::runCommand(exe() + " segment -q --process surface --directions 60 --restarts 1 -o '" + out + "'"), 0);
   EXPECT_TRUE(fs::exists(out + "/result.json"));
   EXPECT_FALSE(fs::exists(out + "/stale.txt")) << "the old directory must be replaced, not merged";
   int entries = 0;
@@ -281,14 +281,14 @@ TEST(Cli, RerunReplacesTheOutputDirectoryWhole) {
   // An output path that is a file is refused, and the file is left alone.
   writeText(dir + "/file", "keep me");
   std::string output;
-  EXPECT_NE(test::runCommand(exe() + " segment -q --directions 60 --restarts 1 -o '" + dir + "/file'", &output), 0);
+  EXPECT_NE(test::runCommand(exe() + " segment -q --process surface --directions 60 --restarts 1 -o '" + dir + "/file'", &output), 0);
   std::ifstream kept(dir + "/file");
   EXPECT_EQ(std::string((std::istreambuf_iterator<char>(kept)), {}), "keep me") << output;
   EXPECT_NE(output.find("not a directory"), std::string::npos) << output;
   // So is a directory of the user's that no earlier run wrote (think `-o ~`).
   fs::create_directories(dir + "/mine");
   writeText(dir + "/mine/notes.txt", "precious");
-  EXPECT_EQ(test::runCommand(exe() + " segment -q --directions 60 --restarts 1 -o '" + dir + "/mine'", &output), 2);
+  EXPECT_EQ(test::runCommand(exe() + " segment -q --process surface --directions 60 --restarts 1 -o '" + dir + "/mine'", &output), 2);
   EXPECT_TRUE(fs::exists(dir + "/mine/notes.txt")) << output;
   EXPECT_NE(output.find("not a parting output directory"), std::string::npos) << output;
 }
@@ -298,7 +298,7 @@ TEST(Cli, DumpedProblemSolvesToTheSameEnergy) {
   // same seed and one run must reach the energy result.json reports.
   const std::string dir = test::scratchDir("cli_mrf");
   const std::string mrf = dir + "/problem.mrf";
-  ASSERT_EQ(test::runCommand(exe() + " segment -q --directions 80 --restarts 1 --seed 3 --threads 1 --dump-mrf '" +
+  ASSERT_EQ(test::runCommand(exe() + " segment -q --process surface --directions 80 --restarts 1 --seed 3 --threads 1 --dump-mrf '" +
                              mrf + "' -o '" + dir + "/out'"),
             0);
   std::ifstream in(dir + "/out/result.json");
