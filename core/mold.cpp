@@ -33,16 +33,21 @@ void requireLength(const std::optional<double>& v, const char* what) {
     throw InputError(std::string("invalid parameter: ") + what + " must be a positive length (model units)");
 }
 
-SurfaceMesh toSurfaceMesh(const TriMesh& m) {
-  SurfaceMesh out;
-  std::vector<SurfaceMesh::Vertex_index> v;
+// TriMesh <-> CGAL Surface_mesh, for the exact kernel (corefinement) and the
+// inexact one (edge collapse) alike.
+template <typename Mesh = SurfaceMesh>
+Mesh toSurfaceMesh(const TriMesh& m) {
+  using Point = typename Mesh::Point;
+  Mesh out;
+  std::vector<typename Mesh::Vertex_index> v;
   v.reserve(m.V.size());
-  for (const Vec3& p : m.V) v.push_back(out.add_vertex(Kernel::Point_3(p.x(), p.y(), p.z())));
+  for (const Vec3& p : m.V) v.push_back(out.add_vertex(Point(p.x(), p.y(), p.z())));
   for (const Face& t : m.F) out.add_face(v[t[0]], v[t[1]], v[t[2]]);
   return out;
 }
 
-TriMesh fromSurfaceMesh(const SurfaceMesh& m) {
+template <typename Mesh>
+TriMesh fromSurfaceMesh(const Mesh& m) {
   TriMesh out;
   std::vector<int> index(m.number_of_vertices() + m.number_of_removed_vertices(), -1);
   for (const auto v : m.vertices()) {
@@ -66,31 +71,14 @@ TriMesh fromSurfaceMesh(const SurfaceMesh& m) {
 // collapse would turn a face over. Corefinement cuts near existing vertices
 // leave such edges; rounded to float (STL) they become zero-area faces.
 TriMesh collapseShortEdges(const TriMesh& m, double tolerance) {
-  using Simple = CGAL::Exact_predicates_inexact_constructions_kernel;
-  using Mesh = CGAL::Surface_mesh<Simple::Point_3>;
+  using Mesh = CGAL::Surface_mesh<CGAL::Exact_predicates_inexact_constructions_kernel::Point_3>;
   namespace SMS = CGAL::Surface_mesh_simplification;
-  Mesh mesh;
-  std::vector<Mesh::Vertex_index> v;
-  for (const Vec3& p : m.V) v.push_back(mesh.add_vertex(Simple::Point_3(p.x(), p.y(), p.z())));
-  for (const Face& t : m.F) mesh.add_face(v[t[0]], v[t[1]], v[t[2]]);
+  Mesh mesh = toSurfaceMesh<Mesh>(m);
   SMS::Edge_length_stop_predicate<double> stop(tolerance);
   SMS::edge_collapse(mesh, stop,
                      CGAL::parameters::get_cost(SMS::Edge_length_cost<Mesh>())
                          .get_placement(SMS::Bounded_normal_change_placement<SMS::Midpoint_placement<Mesh>>()));
-  mesh.collect_garbage();
-  TriMesh out;
-  for (const auto vi : mesh.vertices()) {
-    const auto& p = mesh.point(vi);
-    out.V.emplace_back(p.x(), p.y(), p.z());
-  }
-  for (const auto f : mesh.faces()) {
-    Face t{};
-    int k = 0;
-    for (const auto vi : mesh.vertices_around_face(mesh.halfedge(f)))
-      if (k < 3) t[k++] = static_cast<int>(vi.idx());
-    out.F.push_back(t);
-  }
-  return out;
+  return fromSurfaceMesh(mesh);
 }
 
 }  // namespace
