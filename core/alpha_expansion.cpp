@@ -104,7 +104,9 @@ std::vector<SeamEdge> seamEdges(const TriMesh& mesh, const MeshTopology& topolog
     SeamEdge& s = out[i];
     s.f = topology.edgeFaces[e][0];
     s.g = topology.edgeFaces[e][1];
-    s.length = (mesh.V[topology.edgeVertices[e][0]] - mesh.V[topology.edgeVertices[e][1]]).norm();
+    const Vec3 edge = mesh.V[topology.edgeVertices[e][0]] - mesh.V[topology.edgeVertices[e][1]];
+    s.length = edge.norm();
+    if (s.length > 0.0) s.along = edge / s.length;
     s.tf = tangent(s.f, e);
     s.tg = tangent(s.g, e);
   });
@@ -175,7 +177,22 @@ struct AlphaExpansionSolver::Impl {
 
   int numLabels() const { return static_cast<int>(model->labels.size()); }
   double cost(int l) const { return problem.lambda * model->labels[l].weight; }
-  double value(PairCost c, const SeamEdge& e) const { return c == kHard ? K : c == kSeam ? e.length : 0.0; }
+  /// The term of edge e in the cut: K if hard, its seam cost between la and lb, or 0.
+  double value(PairCost c, const SeamEdge& e, int la, int lb) const {
+    return c == kHard ? K : c == kSeam ? model->seamValue(e, la, lb) : 0.0;
+  }
+  /// The finite part of e's term with la on e.f and lb on e.g.
+  double seamOf(PairCost c, const SeamEdge& e, int la, int lb) const {
+    return c == kSeam ? model->seamValue(e, la, lb) : 0.0;
+  }
+  /// seamOf() with face f's label lf first, whichever side of e it is on.
+  double seamAt(PairCost c, const SeamEdge& e, int f, int lf, int lo) const {
+    return e.f == f ? seamOf(c, e, lf, lo) : seamOf(c, e, lo, lf);
+  }
+  /// value() with face f's label lf first, whichever side of e it is on.
+  double valueAt(PairCost c, const SeamEdge& e, int f, int lf, int lo) const {
+    return e.f == f ? value(c, e, lf, lo) : value(c, e, lo, lf);
+  }
   int other(const SeamEdge& e, int f) const { return e.f == f ? e.g : e.f; }
   /// Eq. 7 with face f's label and flag given first, whichever side of e it is on.
   PairCost costAt(const SeamEdge& e, int f, int lf, bool sf, int lo, bool so) const {
@@ -237,7 +254,7 @@ struct AlphaExpansionSolver::Impl {
     std::fill(blockSeam.begin(), blockSeam.end(), 0.0);
     for (const SeamEdge& e : model->edges) {
       const PairCost c = currentCost(e);
-      if (c != kSame) addBlockCost(e, c == kHard, c == kSeam ? e.length : 0.0);
+      if (c != kSame) addBlockCost(e, c == kHard, seamOf(c, e, labels[e.f], labels[e.g]));
     }
     refreshEnergy();
     std::fill(lastTried.begin(), lastTried.end(), -1);
@@ -250,7 +267,7 @@ struct AlphaExpansionSolver::Impl {
     for (const SeamEdge& e : model->edges) {
       const PairCost c = currentCost(e);
       energy.hard += c == kHard;
-      if (c == kSeam) energy.seam += e.length;
+      energy.seam += seamOf(c, e, labels[e.f], labels[e.g]);
     }
     for (int l = 0; l < numLabels(); ++l)
       if (count[l] > 0) energy.labelCost += cost(l);
@@ -398,9 +415,9 @@ struct AlphaExpansionSolver::Impl {
         const SeamEdge& e = model->edges[model->adjEdge[k]];
         const int g = other(e, f), j = nodeOf[g];
         if (j >= 0 && g < f) continue;  // counted from g
-        touching += e.length;
+        touching += model->maxSeamValue(e);
         const PairCost c = currentCost(e);
-        if (c == kSeam) seam += e.length;
+        seam += seamOf(c, e, labels[e.f], labels[e.g]);
         if (j >= 0) {
           fixable += c == kHard;  // both may switch: (alpha, alpha) costs nothing
           continue;
@@ -519,20 +536,27 @@ struct AlphaExpansionSolver::Impl {
       const SeamEdge& e = model->edges[model->adjEdge[k]];
       const int g = other(e, f), j = nodeOf[g], lg = labels[g];
       if (j < 0) {  // g keeps its label: unary terms of f
-        u0[i] += value(costAt(e, f, b, sb, lg, noSeam[g]), e);
-        u1[i] += value(costAt(e, f, alpha, sa, lg, noSeam[g]), e);
+        u0[i] += valueAt(costAt(e, f, b, sb, lg, noSeam[g]), e, f, b, lg);
+        u1[i] += valueAt(costAt(e, f, alpha, sa, lg, noSeam[g]), e, f, alpha, lg);
         continue;
       }
       if (g < f) continue;  // added from g
-      const double A = value(costAt(e, f, b, sb, lg, noSeam[g]), e);
-      double B = value(costAt(e, f, b, sb, alpha, nodeNoSeam[j]), e);
-      double C = value(costAt(e, f, alpha, sa, lg, noSeam[g]), e);
+      const double A = valueAt(costAt(e, f, b, sb, lg, noSeam[g]), e, f, b, lg);
+      double B = valueAt(costAt(e, f, b, sb, alpha, nodeNoSeam[j]), e, f, b, alpha);
+      double C = valueAt(costAt(e, f, alpha, sa, lg, noSeam[g]), e, f, alpha, lg);
       if (A > 0.0 && B >= A) {
         u0[i] += A;
         B -= A;
-      } else if (A > 0.0) {
+      } else if (A > 0.0 && C >= A) {
         u0[j] += A;
         C -= A;
+      } else if (A > 0.0) {
+        // Only Eq. 18 has both below A (alpha's side cheaper than both
+        // current ones): the textbook form; B + C - A = 2 (d_alpha.u)^2 |e| >= 0.
+        u1[i] += C - A;
+        u1[j] -= C;
+        B += C - A;
+        C = 0.0;
       }
       if (B > 0.0 || C > 0.0) {
         graph->add_edge(i, j, B, C);
@@ -578,7 +602,7 @@ struct AlphaExpansionSolver::Impl {
     stats.graphNodes += nodes;
   }
 
-  /// Calls visit(e, old, new) once for every edge touching a switching face.
+  /// Calls visit(e, old, new, old seam cost, new seam cost) once for every edge touching a switching face.
   template <class Visit>
   void forEachChangedEdge(int alpha, int n, Visit&& visit) const {
     for (int i = 0; i < n; ++i) {
@@ -589,10 +613,10 @@ struct AlphaExpansionSolver::Impl {
         const int g = other(e, f), j = nodeOf[g];
         const bool gSwitches = j >= 0 && x[j];
         if (gSwitches && g < f) continue;
+        const int lg = gSwitches ? alpha : labels[g];
         const PairCost before = costAt(e, f, labels[f], noSeam[f], labels[g], noSeam[g]);
-        const PairCost after = costAt(e, f, alpha, nodeNoSeam[i], gSwitches ? alpha : labels[g],
-                                      gSwitches ? nodeNoSeam[j] : noSeam[g]);
-        visit(e, before, after);
+        const PairCost after = costAt(e, f, alpha, nodeNoSeam[i], lg, gSwitches ? nodeNoSeam[j] : noSeam[g]);
+        visit(e, before, after, seamAt(before, e, f, labels[f], labels[g]), seamAt(after, e, f, alpha, lg));
       }
     }
   }
@@ -602,9 +626,9 @@ struct AlphaExpansionSolver::Impl {
     int64_t dh = 0;
     double ds = 0.0, dl = 0.0;
     int changed = 0;
-    forEachChangedEdge(alpha, n, [&](const SeamEdge& e, PairCost before, PairCost after) {
+    forEachChangedEdge(alpha, n, [&](const SeamEdge&, PairCost before, PairCost after, double sb, double sa) {
       dh += (after == kHard) - (before == kHard);
-      ds += (after == kSeam ? e.length : 0.0) - (before == kSeam ? e.length : 0.0);
+      ds += sa - sb;
     });
     for (int i = 0; i < n; ++i)
       if (x[i]) {
@@ -615,10 +639,8 @@ struct AlphaExpansionSolver::Impl {
       if (switched[b] == count[b]) dl -= cost(b);
     if (changed > 0 && count[alpha] == 0) dl += cost(alpha);
     if (changed == 0 || !(dh < 0 || (dh == 0 && ds + dl < -eps))) return 0;
-    forEachChangedEdge(alpha, n, [&](const SeamEdge& e, PairCost before, PairCost after) {
-      if (before != after)
-        addBlockCost(e, (after == kHard) - (before == kHard),
-                     (after == kSeam ? e.length : 0.0) - (before == kSeam ? e.length : 0.0));
+    forEachChangedEdge(alpha, n, [&](const SeamEdge& e, PairCost before, PairCost after, double sb, double sa) {
+      if (before != after || sb != sa) addBlockCost(e, (after == kHard) - (before == kHard), sa - sb);
     });
     for (int i = 0; i < n; ++i) {
       if (!x[i]) continue;
@@ -734,9 +756,9 @@ struct AlphaExpansionSolver::Impl {
       const int g = other(e, f);
       const PairCost before = currentCost(e), after = costAt(e, f, l, s, labels[g], noSeam[g]);
       blockStamp[model->faceBlock[g]] = stepIndex;
-      if (before == after) continue;
+      const double ds = seamAt(after, e, f, l, labels[g]) - seamAt(before, e, f, old, labels[g]);
+      if (before == after && ds == 0.0) continue;
       const int64_t dh = (after == kHard) - (before == kHard);
-      const double ds = (after == kSeam ? e.length : 0.0) - (before == kSeam ? e.length : 0.0);
       addBlockCost(e, dh, ds);
       energy.hard += dh;
       energy.seam += ds;

@@ -28,6 +28,19 @@
 
 namespace parting {
 
+/// The finite pairwise term of a seam edge between labels k != m.
+enum class SeamCost {
+  Length,  ///< Eq. 7: |e|, the seam length (height-field parts, Sec 5)
+  Planar,  ///< Eq. 18 (support-free printing, Sec 8.5): |e| (kPlanarSeamBias + (d_k.u)^2 + (d_m.u)^2), u = e/|e|
+};
+
+/// Eq. 18 weighs (d.e)^2 with the raw edge vector e, which vanishes as the mesh
+/// is refined and ignores seam length entirely; parting scales it by |e| (a
+/// line integral, independent of the tessellation, in the same units as lambda
+/// in Eq. 7) and adds this small multiple of the length so that among planar
+/// seams the shorter one wins instead of any staircase of zero cost.
+inline constexpr double kPlanarSeamBias = 0.1;
+
 /// The labeling problem. Holds references: the mesh, topology and sets must
 /// outlive any solver built on it.
 struct SegmentationProblem {
@@ -37,12 +50,13 @@ struct SegmentationProblem {
   UserConstraints constraints;                ///< may be empty
   double lambda = 1000.0;                     ///< Eq. 5: cost per used label
   bool shell = true;                          ///< enforce (C3) via Eq. 4
+  SeamCost seamCost = SeamCost::Length;       ///< Eq. 7's length, or Eq. 18 for --process print
 };
 
 /// Energy split into the count of violated hard terms and the finite rest.
 struct Energy {
   int64_t hard = 0;        ///< number of "infinite" terms present (0 for a valid labeling)
-  double seam = 0.0;       ///< total seam length (sum of finite pairwise terms)
+  double seam = 0.0;       ///< sum of the finite pairwise terms: the seam length (Eq. 7), or Eq. 18's cost
   double labelCost = 0.0;  ///< lambda * number of labels in use
   double finite() const { return seam + labelCost; }
   /// Lexicographic: fewer hard violations first, then lower finite energy.
@@ -95,6 +109,7 @@ struct SeamEdge {
   double length = 0.0;       ///< |edge|: the finite seam cost of Eq. 7 (unit-cube units)
   Vec3 tf = Vec3::Zero();    ///< Eq. 2 tangent of the edge in f (zero for a degenerate f)
   Vec3 tg = Vec3::Zero();    ///< Eq. 2 tangent of the edge in g
+  Vec3 along = Vec3::Zero(); ///< unit edge direction (Eq. 18; zero for a zero-length edge, or when read from an MRF file)
 };
 
 /// Interior edges in topology edge order (boundary edges never carry a seam cost).

@@ -120,6 +120,7 @@ std::shared_ptr<LabelingModel> LabelingModel::fromSegmentation(const Segmentatio
   if (!p.mesh || !p.topology || !p.sets) throw InputError("segmentation problem without mesh, topology or sets");
   auto m = std::make_shared<LabelingModel>();
   m->base = p;
+  m->seamCost = p.seamCost;
   m->numFaces = p.mesh->numFaces();
   if (static_cast<int>(p.topology->faceNeighbors.size()) != m->numFaces)
     throw InputError("topology does not match the mesh (" + std::to_string(p.topology->faceNeighbors.size()) +
@@ -217,7 +218,7 @@ Energy LabelingModel::evaluate(const std::vector<uint8_t>& masks, double lambda,
   for (const SeamEdge& e : edges) {
     const PairCost c = pairCost(e, labeling[e.f], state[e.f] & 2, labeling[e.g], state[e.g] & 2, shell);
     if (c == kHard) ++energy.hard;
-    if (c == kSeam) energy.seam += e.length;
+    if (c == kSeam) energy.seam += seamValue(e, labeling[e.f], labeling[e.g]);
   }
   for (int l = 0; l < nl; ++l)
     if (used[l]) energy.labelCost += lambda * labels[l].weight;
@@ -371,6 +372,8 @@ void writeModel(const std::string& path, const LabelingModel& m, const std::vect
 }  // namespace
 
 void writeMrf(const std::string& path, const SegmentationProblem& problem) {
+  if (problem.seamCost != SeamCost::Length)
+    throw InputError(path + ": the MRF format holds Eq. 7 seam lengths only, not the print process's Eq. 18 costs");
   const auto model = LabelingModel::fromSegmentation(problem, false);
   writeModel(path, *model, model->faceMasks(problem.constraints), problem.lambda, problem.shell);
 }

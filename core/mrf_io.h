@@ -65,6 +65,7 @@ struct LabelingModel {
   std::vector<SeamEdge> edges;          ///< interior edges
   std::vector<int> adjOffset, adjEdge;  ///< CSR: the interior edges of each face, in edge order
   std::vector<uint8_t> boundary;        ///< per face: 1 if it has a mesh-boundary edge
+  SeamCost seamCost = SeamCost::Length; ///< the problem's finite pairwise term (Eq. 7 or Eq. 18)
   double totalLength = 0.0;             ///< sum of interior edge lengths
   double totalWeight = 0.0;             ///< sum of label weights
   int maxLabelSize = 0;                 ///< largest |L_l|
@@ -93,6 +94,16 @@ struct LabelingModel {
     // Eq. 4: each side's tangent against the *other* side's direction.
     if (shell && (labels[lb].direction.dot(e.tf) < 0.0 || labels[la].direction.dot(e.tg) < 0.0)) return kHard;
     return kSeam;
+  }
+  /// The finite cost of a seam on e between la (on e.f) and lb (on e.g), la != lb.
+  double seamValue(const SeamEdge& e, int la, int lb) const {
+    if (seamCost == SeamCost::Length) return e.length;
+    const double a = labels[la].direction.dot(e.along), b = labels[lb].direction.dot(e.along);
+    return e.length * (kPlanarSeamBias + a * a + b * b);  // Eq. 18, see kPlanarSeamBias
+  }
+  /// The largest seamValue(e, ., .) over all label pairs: bounds a move's change.
+  double maxSeamValue(const SeamEdge& e) const {
+    return seamCost == SeamCost::Length ? e.length : e.length * (kPlanarSeamBias + 2.0);
   }
   /// Eq. 5 from scratch. A face whose label does not contain it or is not
   /// allowed for it counts one hard (Eq. 6) term and is treated as no-seam.
