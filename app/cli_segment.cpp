@@ -13,17 +13,7 @@ namespace parting::app {
 
 namespace {
 
-LoadedMesh defaultModel() {
-  LoadedMesh loaded;
-  loaded.mesh = makeDefaultModel();
-  loaded.path = "(built-in default model)";
-  loaded.inputTriangles = loaded.mesh.numFaces();
-  loaded.inputToFace.resize(loaded.inputTriangles);
-  for (int i = 0; i < loaded.inputTriangles; ++i) loaded.inputToFace[i] = i;
-  loaded.flipped.assign(loaded.inputTriangles, 0);
-  loaded.components = 1;
-  return loaded;
-}
+LoadedMesh defaultModel() { return loadedFromMemory(makeDefaultModel(), "(built-in default model)"); }
 
 std::string idList(const std::vector<int>& ids) {
   std::string s;
@@ -56,14 +46,37 @@ void printMoldSummary(const MoldResult& mold, LengthUnit units) {
   for (const std::string& line : r.explain()) std::fprintf(stderr, "parting: mold:   %s\n", line.c_str());
 }
 
+void printPrintSummary(const PrintResult& print, LengthUnit units) {
+  std::fprintf(stderr, "parting: print: overhang %.4g degrees, base tolerance %.4g (%s)\n", print.settings.overhangAngle,
+               print.settings.baseTolerance, unitName(units));
+  for (size_t id = 0; id < print.pieces.size(); ++id) {
+    const PrintPiece& p = print.pieces[id];
+    const SupportReport& s = p.support;
+    std::string notes = ", stands on its " + p.standsOn;
+    if (!s.supportFree())
+      notes += ", NEEDS SUPPORT under " + std::to_string(s.supportFaces) + " faces (area " +
+               std::to_string(s.supportArea) + ") and " + std::to_string(s.islands) + " islands";
+    if (p.overhangFaces > 0)
+      notes += ", " + std::to_string(p.overhangFaces) + " faces of small parts merged in overhang";
+    if (!p.problem.empty()) notes += ", " + p.problem;
+    if (!p.solidCheck.ok()) notes += ", SOLID CHECK FAILED: " + p.solidCheck.problem;
+    std::fprintf(stderr, "parting: print_%02zu: %d faces, %.4g x %.4g x %.4g, %d caps (flat within %.3g)%s\n", id,
+                 p.solid.numFaces(), p.frame.extent.x(), p.frame.extent.y(), p.frame.extent.z(), p.caps,
+                 p.capFlatness, notes.c_str());
+  }
+  std::fprintf(stderr, print.supportFree() ? "parting: print: every piece prints without support\n"
+                                           : "parting: print: some pieces need support (see above)\n");
+}
+
 void printSummary(const PipelineResult& result, const CheckReport& report, const std::string& outDir) {
   const DeformedResult& d = result.deformed;
   const Energy& e = result.segmentation.energy;
   const std::set<int> labels(result.segmentation.labels.begin(), result.segmentation.labels.end());
   std::fprintf(stderr, "parting: %zu parts along %zu directions; seam length %.4g, energy %.6g (unit cube)\n",
                d.parts.size(), labels.size(), e.seam, e.finite());
-  std::fprintf(stderr, "parting: C1 violations %d before ARAP, %d after; %d faces remeshed; Hausdorff %.3g%% of the diagonal\n",
-               d.violatingBefore, d.violatingAfterArap, d.remeshedFaces, 100.0 * report.hausdorff);
+  if (result.options.process != Process::Print)
+    std::fprintf(stderr, "parting: C1 violations %d before ARAP, %d after; %d faces remeshed; Hausdorff %.3g%% of the diagonal\n",
+                 d.violatingBefore, d.violatingAfterArap, d.remeshedFaces, 100.0 * report.hausdorff);
   if (result.mill) {
     const MillSettings& s = result.mill->settings;
     std::fprintf(stderr, "parting: mill: ball radius %.4g, stepover %.4g, feed %.4g, tolerance %.3g (%s)\n",
@@ -77,6 +90,7 @@ void printSummary(const PipelineResult& result, const CheckReport& report, const
     }
   }
   if (result.mold) printMoldSummary(*result.mold, result.options.units);
+  if (result.print) printPrintSummary(*result.print, result.options.units);
   std::fprintf(stderr, "parting: check %s -> %s\n", report.ok ? "passed" : "FAILED", outDir.c_str());
 }
 

@@ -58,14 +58,16 @@ void addPipelineOptions(CLI::App* cmd, PipelineOptions& o, std::string& buildVol
 // option not given keeps its default rule (core/mill.h, core/mold.h).
 struct ProcessFlags {
   std::string process = "mold", units = "model", pourDirection;
-  double toolRadius = 0.0, stepover = 0.0, wall = 0.0, spoutRadius = 0.0;
+  double toolRadius = 0.0, stepover = 0.0, wall = 0.0, spoutRadius = 0.0, baseTolerance = 0.0;
   bool noSpout = false;
-  CLI::Option *toolRadiusOpt = nullptr, *stepoverOpt = nullptr, *wallOpt = nullptr, *spoutRadiusOpt = nullptr;
+  CLI::Option *toolRadiusOpt = nullptr, *stepoverOpt = nullptr, *wallOpt = nullptr, *spoutRadiusOpt = nullptr,
+              *baseToleranceOpt = nullptr;
 };
 
 void addProcessOptions(CLI::App* cmd, PipelineOptions& o, ProcessFlags& f) {
   cmd->add_option("--process", f.process,
-                  "what to fabricate: mold (multi-piece mold), mill (3-axis milling) or surface (parts only)")
+                  "what to fabricate: mold (multi-piece mold), mill (3-axis milling), print (support-free 3D "
+                  "printing) or surface (parts only)")
       ->capture_default_str();
   cmd->add_option("--units", f.units, "unit label written into the outputs: model or mm (nothing is scaled)")
       ->capture_default_str();
@@ -80,6 +82,12 @@ void addProcessOptions(CLI::App* cmd, PipelineOptions& o, ProcessFlags& f) {
                                      "mold: pour spout radius, model units (default 2% of the longest bbox side)");
   cmd->add_flag("--no-spout", f.noSpout, "mold: cut no pour spout");
   cmd->add_option("--pour-direction", f.pourDirection, "mold: X,Y,Z pointing up while pouring (default 0,0,1)");
+  cmd->add_option("--overhang-angle", o.print.overhangAngle,
+                  "print: degrees past vertical a surface may lean out unsupported (Eq. 17)")
+      ->capture_default_str();
+  f.baseToleranceOpt = cmd->add_option("--base-tolerance", f.baseTolerance,
+                                       "print: faces this close to the plate rest on it, model units "
+                                       "(default 0.2% of the longest bbox side)");
   cmd->add_flag("--require-removable", o.requireRemovable,
                 "mold: when the pieces do not come apart, segment again without the blocked pieces' directions");
 }
@@ -87,7 +95,7 @@ void addProcessOptions(CLI::App* cmd, PipelineOptions& o, ProcessFlags& f) {
 int finishProcessOptions(PipelineOptions& o, const ProcessFlags& f) {
   const std::optional<Process> p = parseProcess(f.process);
   if (!p) {
-    std::fprintf(stderr, "parting: --process must be mold, mill or surface, got '%s'\n", f.process.c_str());
+    std::fprintf(stderr, "parting: --process must be mold, mill, print or surface, got '%s'\n", f.process.c_str());
     return kExitBadInput;
   }
   const std::optional<LengthUnit> u = parseUnit(f.units);
@@ -102,6 +110,7 @@ int finishProcessOptions(PipelineOptions& o, const ProcessFlags& f) {
   if (f.wallOpt->count()) o.mold.wall = f.wall;
   if (f.spoutRadiusOpt->count()) o.mold.spoutRadius = f.spoutRadius;
   if (f.noSpout) o.mold.spout = false;
+  if (f.baseToleranceOpt->count()) o.print.baseTolerance = f.baseTolerance;
   if (!f.pourDirection.empty()) {
     const std::optional<Vec3> d = parseTriple(f.pourDirection);
     if (!d) {

@@ -151,8 +151,12 @@ std::vector<int> matchLabels(const std::vector<int>& labels, const std::vector<V
 }
 
 bool setsAffected(const PipelineOptions& a, const PipelineOptions& b) {
+  // --process print has its own sets (Eq. 17) and seam cost (Eq. 18); the other processes share the paper's.
+  const bool printA = a.process == Process::Print, printB = b.process == Process::Print;
+  const bool printChanged = printA != printB || (printA && (a.print.overhangAngle != b.print.overhangAngle ||
+                                                            a.print.baseTolerance != b.print.baseTolerance));
   return a.gamma != b.gamma || a.directions != b.directions || a.refineDirections != b.refineDirections ||
-         a.buildVolume != b.buildVolume;
+         a.buildVolume != b.buildVolume || printChanged;
 }
 
 }  // namespace
@@ -235,9 +239,7 @@ void OptimizationWorker::loop() {
       }
       if (s.solver && before.shell != s.options.shell) {  // a different problem: rebuild, keep the labels
         const std::vector<int> labels = s.solver->labels();
-        SegmentationProblem problem{&s.mesh->unit, &s.mesh->topology, s.sets.get(), s.constraints,
-                                    s.options.lambda, s.options.shell};
-        s.solver = std::make_unique<AlphaExpansionSolver>(problem);
+        s.solver = std::make_unique<AlphaExpansionSolver>(makeProblem(*s.mesh, *s.sets, s.constraints, s.options));
         s.solver->setLabeling(labels, s.options.seed);
         s.converged = false;
       }
@@ -295,9 +297,7 @@ void OptimizationWorker::loop() {
   };
 
   auto createSolver = [&] {
-    SegmentationProblem problem{&s.mesh->unit, &s.mesh->topology, s.sets.get(), s.constraints,
-                                s.options.lambda, s.options.shell};
-    s.solver = std::make_unique<AlphaExpansionSolver>(problem);
+    s.solver = std::make_unique<AlphaExpansionSolver>(makeProblem(*s.mesh, *s.sets, s.constraints, s.options));
     std::vector<int> start;
     if (!s.randomStart && s.restore) start = matchLabels(s.restore->first, *s.restore->second, *s.sets);
     if (!start.empty()) {

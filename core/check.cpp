@@ -5,6 +5,7 @@
 #include "core/mill_check.h"
 #include "core/mold_check.h"
 #include "core/overlap.h"
+#include "core/print_check.h"
 #include "core/projection.h"
 
 #include <CGAL/AABB_traits.h>
@@ -552,10 +553,12 @@ struct Problems {
 struct OutputParameters {
   bool shell = true;                ///< missing counts as true: check the stricter setting
   std::optional<Vec3> buildVolume;  ///< (X, Y, Z), model units
+  std::optional<PrintSettings> print;  ///< --process print: parts keep Eq. 17 instead of (C1)/(C2)
 };
 
 struct PartEntry {
   int id = -1;
+  int overhangFaces = 0;  ///< --process print: result.json's print.overhang_faces
   Vec3 direction = Vec3::UnitZ();
   std::string file;
   bool readable = false;
@@ -603,6 +606,10 @@ OutputParameters readParameters(const nlohmann::json& result, Problems& files) {
     if (!p.buildVolume || p.buildVolume->minCoeff() <= 0.0)
       files.add("result.json: \"parameters.build_volume\" is not null or three positive numbers"), p.buildVolume.reset();
   }
+  if (result.value("process", std::string()) == "print") {
+    p.print = readPrintSettings(result.value("print", nlohmann::json()));
+    if (!p.print) files.add("result.json: \"print\" has no valid overhang_angle and base_tolerance"), p.print = PrintSettings{};
+  }
   return p;
 }
 
@@ -635,6 +642,8 @@ PartEntry readPart(const nlohmann::json& j, size_t index, const fs::path& dir, T
   if (!d || !(d->norm() > 0.0)) return files.add(where + ": \"direction\" is not a nonzero 3-vector"), part;
   if (std::abs(d->norm() - 1.0) > 1e-6) files.add(where + ": \"direction\" is not a unit vector");
   part.direction = d->normalized();
+  const nlohmann::json print = j.value("print", nlohmann::json());
+  if (print.is_object()) part.overhangFaces = print.value("overhang_faces", 0);
   if (!j.contains("file") || !j["file"].is_string()) return files.add(where + ": \"file\" missing"), part;
   part.file = j["file"].get<std::string>();
   std::optional<TriMesh> m = readMeshFile(dir / part.file, files);
@@ -743,8 +752,13 @@ PartCheck checkPart(const PartEntry& entry, const TriMesh& mesh, const OutputPar
       pc.items.push_back(skippedItem(name, "part file unreadable"));
     return pc;
   }
-  pc.items.push_back(checkC1(mesh, entry.direction, options.c1Tolerance));
-  pc.items.push_back(checkC2(mesh, entry.direction));
+  if (params.print) {  // Sec 8.5: printed in layers, the part need only keep its overhang (Eq. 17)
+    pc.items.push_back(checkPrintSurface(mesh, entry.direction, *params.print, entry.overhangFaces));
+    pc.items.push_back(skippedItem("C2", "not required (print, Sec 8.5)"));
+  } else {
+    pc.items.push_back(checkC1(mesh, entry.direction, options.c1Tolerance));
+    pc.items.push_back(checkC2(mesh, entry.direction));
+  }
   pc.items.push_back(skippedItem("C3", "not required (shell: false)"));
   pc.items.push_back(params.buildVolume ? checkC4(mesh, entry.direction, *params.buildVolume, options.c4Tolerance)
                                         : skippedItem("C4", "no build volume"));
@@ -833,6 +847,17 @@ CheckReport checkOutputDirectory(const std::string& inputPath, const std::string
                                               meshes[i], outDir)
                               : std::vector<CheckItem>{skippedItem("solid", "part file unreadable"),
                                                        skippedItem("gcode", "part file unreadable")};
+      report.parts[i].items.insert(report.parts[i].items.end(), items.begin(), items.end());
+    });
+  }
+  // --process print (core/print_check.h): each piece a solid, its support re-measured.
+  if (result && params.print) {
+    tbb::parallel_for(size_t(0), entries.size(), [&](size_t i) {
+      progress.checkCancel();
+      std::vector<CheckItem> items =
+          entries[i].readable ? checkPrintPiece((*result)["parts"][i], *params.print, outDir)
+                              : std::vector<CheckItem>{skippedItem("solid", "part file unreadable"),
+                                                       skippedItem("support", "part file unreadable")};
       report.parts[i].items.insert(report.parts[i].items.end(), items.begin(), items.end());
     });
   }

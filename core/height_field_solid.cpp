@@ -29,19 +29,6 @@ std::vector<std::array<int, 2>> boundaryEdges(const TriMesh& mesh) {
   return out;
 }
 
-namespace {
-
-double projectedArea(const TriMesh& m, const std::vector<Face>& faces) {
-  double a = 0.0;
-  for (const Face& t : faces) {
-    const Vec3 &p = m.V[t[0]], &q = m.V[t[1]], &r = m.V[t[2]];
-    a += 0.5 * ((q.x() - p.x()) * (r.y() - p.y()) - (q.y() - p.y()) * (r.x() - p.x()));
-  }
-  return a;
-}
-
-// The boundary edges chained into loops; empty when a vertex starts two
-// boundary edges (two loops touching there), which the chaining cannot split.
 std::vector<std::vector<int>> boundaryLoops(const TriMesh& part) {
   std::unordered_map<int, int> next;
   for (const auto& [a, b] : boundaryEdges(part))
@@ -62,6 +49,17 @@ std::vector<std::vector<int>> boundaryLoops(const TriMesh& part) {
     loops.push_back(std::move(loop));
   }
   return loops;
+}
+
+namespace {
+
+double projectedArea(const TriMesh& m, const std::vector<Face>& faces) {
+  double a = 0.0;
+  for (const Face& t : faces) {
+    const Vec3 &p = m.V[t[0]], &q = m.V[t[1]], &r = m.V[t[2]];
+    a += 0.5 * ((q.x() - p.x()) * (r.y() - p.y()) - (q.y() - p.y()) * (r.x() - p.x()));
+  }
+  return a;
 }
 
 }  // namespace

@@ -44,4 +44,9 @@ std::vector<Face> footprintTriangulation(const TriMesh& part);
 /// that face's winding.
 std::vector<std::array<int, 2>> boundaryEdges(const TriMesh& mesh);
 
+/// The boundary edges chained into loops (vertex ids in the faces' winding);
+/// empty when a vertex starts two boundary edges (two loops touching there),
+/// which the chaining cannot split.
+std::vector<std::vector<int>> boundaryLoops(const TriMesh& part);
+
 }  // namespace parting

@@ -222,4 +222,16 @@ TriMesh roundedToFloat(const TriMesh& m) {
   return out;
 }
 
+LoadedMesh loadedFromMemory(TriMesh mesh, std::string name) {
+  LoadedMesh loaded;
+  loaded.mesh = std::move(mesh);
+  loaded.path = std::move(name);
+  loaded.inputTriangles = loaded.mesh.numFaces();
+  loaded.inputToFace.resize(loaded.inputTriangles);
+  for (int i = 0; i < loaded.inputTriangles; ++i) loaded.inputToFace[i] = i;
+  loaded.flipped.assign(loaded.inputTriangles, 0);
+  loaded.components = 1;
+  return loaded;
+}
+
 }  // namespace parting

@@ -35,6 +35,11 @@ struct LoadedMesh {
 /// be made consistent (non-orientable). Never returns a half-valid mesh.
 LoadedMesh loadMesh(const std::string& path, const LoadOptions& options = {});
 
+/// A mesh made in memory (the built-in model, generated test shapes) as if
+/// loaded from a file named `name`: every triangle kept in order, nothing
+/// flipped, one component. The mesh must already be valid.
+LoadedMesh loadedFromMemory(TriMesh mesh, std::string name);
+
 /// Reads a file into a raw triangle soup without validation (fan triangulated,
 /// input order). Used by the checker to read part files. Throws InputError.
 TriMesh readTriangles(const std::string& path);

@@ -1,5 +1,6 @@
 #include "core/mold.h"
 
+#include "core/cgal_mesh.h"
 #include "core/errors.h"
 #include "core/height_field_solid.h"
 #include "core/mesh_io.h"
@@ -31,40 +32,6 @@ using SurfaceMesh = CGAL::Surface_mesh<Kernel::Point_3>;
 void requireLength(const std::optional<double>& v, const char* what) {
   if (v && !(std::isfinite(*v) && *v > 0.0 && *v < 1e12))
     throw InputError(std::string("invalid parameter: ") + what + " must be a positive length (model units)");
-}
-
-// TriMesh <-> CGAL Surface_mesh, for the exact kernel (corefinement) and the
-// inexact one (edge collapse) alike.
-template <typename Mesh = SurfaceMesh>
-Mesh toSurfaceMesh(const TriMesh& m) {
-  using Point = typename Mesh::Point;
-  Mesh out;
-  std::vector<typename Mesh::Vertex_index> v;
-  v.reserve(m.V.size());
-  for (const Vec3& p : m.V) v.push_back(out.add_vertex(Point(p.x(), p.y(), p.z())));
-  for (const Face& t : m.F) out.add_face(v[t[0]], v[t[1]], v[t[2]]);
-  return out;
-}
-
-template <typename Mesh>
-TriMesh fromSurfaceMesh(const Mesh& m) {
-  TriMesh out;
-  std::vector<int> index(m.number_of_vertices() + m.number_of_removed_vertices(), -1);
-  for (const auto v : m.vertices()) {
-    index[v.idx()] = out.numVertices();
-    const auto& p = m.point(v);
-    out.V.emplace_back(CGAL::to_double(p.x()), CGAL::to_double(p.y()), CGAL::to_double(p.z()));
-  }
-  for (const auto f : m.faces()) {
-    Face t{};
-    int k = 0;
-    for (const auto v : m.vertices_around_face(m.halfedge(f))) {
-      if (k == 3) break;
-      t[k++] = index[v.idx()];
-    }
-    out.F.push_back(t);
-  }
-  return out;
 }
 
 // Collapses the edges shorter than `tolerance`, shortest first, unless a
@@ -129,7 +96,7 @@ TriMesh cylinder(double x, double y, double radius, double z0, double z1, int se
 
 // a minus b through CGAL's corefinement; nullopt (and why) when it fails.
 std::optional<TriMesh> difference(const TriMesh& a, const TriMesh& b, std::string* problem) {
-  SurfaceMesh sa = toSurfaceMesh(a), sb = toSurfaceMesh(b), out;
+  SurfaceMesh sa = toSurfaceMesh<SurfaceMesh>(a), sb = toSurfaceMesh<SurfaceMesh>(b), out;
   namespace PMP = CGAL::Polygon_mesh_processing;
   try {
     if (!PMP::corefine_and_compute_difference(sa, sb, out)) {

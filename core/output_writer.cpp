@@ -3,6 +3,7 @@
 #include "core/fabrication_frame.h"
 #include "core/mill_output.h"
 #include "core/mold_output.h"
+#include "core/print_output.h"
 #include "core/pipeline.h"
 #include "core/scene_export.h"
 #include "core/session.h"
@@ -39,11 +40,11 @@ json partFrame(const TriMesh& part, const Vec3& d) {
 }
 
 // scene.glb: the parts exploded along their directions by a quarter of the
-// input's diagonal; the mill solids (placed from their frames) or the mold
-// pieces (pulled apart along their directions by half the diagonal) as a
-// second group beside them, one and a half bounding boxes along +x.
-void writeScene(const fs::path& dir, const PreparedMesh& mesh, const DeformedResult& d, const MillResult* mill,
-                const MoldResult* mold, const std::string& units) {
+// input's diagonal; the mill solids or print pieces (placed from their frames)
+// or the mold pieces (pulled apart along their directions by half the
+// diagonal) as a second group beside them, one and a half bounding boxes along +x.
+void writeScene(const fs::path& dir, const PreparedMesh& mesh, const PipelineResult& r, const std::string& units) {
+  const DeformedResult& d = r.deformed;
   const auto box = boundingBox(mesh.loaded.mesh);
   const double explode = 0.25 * boundingBoxDiagonal(mesh.loaded.mesh);
   std::vector<SceneGroup> groups(1);
@@ -56,22 +57,30 @@ void writeScene(const fs::path& dir, const PreparedMesh& mesh, const DeformedRes
     n.colour = partColour(id);
     groups[0].nodes.push_back(std::move(n));
   }
-  if (mill) {
+  // Solids stored in their own frames, placed back into the input.
+  const auto framedGroup = [&](const char* name, int count, const auto& pieceAt, const auto& fileName) {
     SceneGroup solids;
-    solids.name = "mill";
+    solids.name = name;
     solids.translation = Vec3(1.5 * (box[1].x() - box[0].x()) + explode, 0.0, 0.0);
-    for (int id = 0; id < static_cast<int>(mill->parts.size()); ++id) {
+    for (int id = 0; id < count; ++id) {
       SceneNode n;
-      n.name = millFileName(id, "stl").substr(0, 7);
-      n.mesh = mill->parts[id].solid;
-      n.transform = mill->parts[id].frame.toInputMatrix();
+      n.name = fileName(id, "stl").substr(0, fileName(id, "stl").size() - 4);
+      n.mesh = pieceAt(id).solid;
+      n.transform = pieceAt(id).frame.toInputMatrix();
       n.offset = explode * d.parts[id].direction;
       n.colour = partColour(id);
       solids.nodes.push_back(std::move(n));
     }
     groups.push_back(std::move(solids));
-  }
-  if (mold) {
+  };
+  if (r.mill)
+    framedGroup("mill", static_cast<int>(r.mill->parts.size()), [&](int id) -> const MilledPart& { return r.mill->parts[id]; },
+                millFileName);
+  if (r.print)
+    framedGroup("print", static_cast<int>(r.print->pieces.size()),
+                [&](int id) -> const PrintPiece& { return r.print->pieces[id]; }, printFileName);
+  if (r.mold) {
+    const MoldResult* mold = &*r.mold;
     SceneGroup pieces;
     pieces.name = "mold";
     pieces.translation = Vec3(1.5 * (box[1].x() - box[0].x()) + 2.0 * explode, 0.0, 0.0);
@@ -138,7 +147,8 @@ void writeFiles(const fs::path& dir, const PreparedMesh& mesh, const PipelineRes
   // A result assembled without the process stage (the editor's export) gets it here.
   PipelineResult withProcess;
   const PipelineResult* full = &r;
-  if ((r.options.process == Process::Mill && !r.mill) || (r.options.process == Process::Mold && !r.mold)) {
+  if ((r.options.process == Process::Mill && !r.mill) || (r.options.process == Process::Mold && !r.mold) ||
+      (r.options.process == Process::Print && !r.print)) {
     withProcess = r;
     runProcessStage(mesh, withProcess);
     full = &withProcess;
@@ -149,7 +159,10 @@ void writeFiles(const fs::path& dir, const PreparedMesh& mesh, const PipelineRes
   json moldSummary = nullptr;
   std::vector<json> moldParts;
   if (full->mold) moldParts = writeMoldFiles(dir.string(), *full->mold, units, &moldSummary);
-  writeScene(dir, mesh, d, full->mill ? &*full->mill : nullptr, full->mold ? &*full->mold : nullptr, units);
+  json printSummary = nullptr;
+  std::vector<json> printParts;
+  if (full->print) printParts = writePrintFiles(dir.string(), *full->print, units, &printSummary);
+  writeScene(dir, mesh, *full, units);
   json parts = json::array();
   for (int id = 0; id < static_cast<int>(d.parts.size()); ++id) {
     const TriMesh part = extractPartMesh(d.deformed, d.deformedFacePart, id);
@@ -172,6 +185,7 @@ void writeFiles(const fs::path& dir, const PreparedMesh& mesh, const PipelineRes
                      {"stl", partName(id, "stl")}});
     if (id < static_cast<int>(millParts.size())) parts.back()["mill"] = millParts[id];
     if (id < static_cast<int>(moldParts.size())) parts.back()["mold"] = moldParts[id];
+    if (id < static_cast<int>(printParts.size())) parts.back()["print"] = printParts[id];
   }
   writeObj((dir / "deformed.obj").string(), d.deformed);
 
@@ -204,6 +218,7 @@ void writeFiles(const fs::path& dir, const PreparedMesh& mesh, const PipelineRes
       {"scene", "scene.glb"},
       {"mill", millSummary},
       {"mold", moldSummary},
+      {"print", printSummary},
       {"parts", parts},
       {"totals", totalsJson(mesh, r, hausdorff)},
       {"timings", timings},

@@ -79,6 +79,18 @@ std::vector<TriMesh> splitByPart(const TriMesh& m, const std::vector<int>& faceP
   return parts;
 }
 
+// --process print (Sec 8.5): no (C2), so nothing to deform or remesh; the
+// parts are the input's faces as labelled.
+// Parts too small to print are merged into a neighbour first (mergeSmallParts).
+DeformedResult undeformedParts(const PreparedMesh& mesh, DeformedResult out) {
+  mergeSmallParts(mesh.unit, mesh.topology, mesh.areas, out.parts, out.facePart);
+  out.deformed = mesh.loaded.mesh;
+  out.deformedFacePart = out.facePart;
+  out.vertexDisplacement.assign(mesh.unit.V.size(), Vec3::Zero());
+  out.partDeviation.assign(out.parts.size(), 0.0);
+  return out;
+}
+
 // Parts that failed to become height fields, or did so only far from their input.
 std::vector<int> partsToRepair(const DeformedResult& d, double maxDeviation) {
   std::vector<int> bad = d.failedParts;
@@ -189,6 +201,7 @@ void validatePipelineOptions(const PipelineOptions& o) {
               "--build-volume needs three positive sizes X,Y,Z");
   validateMillOptions(o.mill);
   validateMoldOptions(o.mold);
+  validatePrintOptions(o.print);
 }
 
 PreparedMesh prepareMesh(LoadedMesh loaded) {
@@ -247,7 +260,7 @@ std::vector<Vec3> computeDirections(const PreparedMesh& mesh, const PipelineOpti
                                     const Progress& progress) {
   progress.report("directions", 0.0);
   std::vector<Vec3> dirs = sampleSymmetricDirections(options.directions);
-  if (options.refineDirections) {
+  if (options.refineDirections && options.process != Process::Print) {
     const std::vector<double> score = largestFrontComponentArea(mesh.unit, mesh.topology, mesh.areas, mesh.normals, dirs);
     progress.checkCancel();
     DirectionOptions dopt;
@@ -258,6 +271,10 @@ std::vector<Vec3> computeDirections(const PreparedMesh& mesh, const PipelineOpti
     const size_t refined = dirs.size();
     for (size_t i = sampled; i < refined; ++i) dirs.push_back(-dirs[i]);
   }
+  if (options.process == Process::Print) {  // Sec 8.5: also stand on every large flat region
+    const std::vector<Vec3> standing = standingDirections(mesh.normals, mesh.areas);
+    dirs.insert(dirs.end(), standing.begin(), standing.end());
+  }
   progress.report("directions", 1.0);
   return dirs;
 }
@@ -266,11 +283,20 @@ std::vector<CandidateSet> computeCandidateSets(const PreparedMesh& mesh, const s
                                                const PipelineOptions& options, const Progress& progress,
                                                StageTimes* times) {
   std::vector<CandidateSet> sets;
+  const bool print = options.process == Process::Print;
   {
     const StageTimer timer(times, "candidate sets");
-    FaceSetOptions fopt;
-    fopt.gamma = options.gamma;
-    sets = buildCandidateSets(mesh.unit, mesh.topology, directions, fopt, progress);
+    if (print) {
+      // Sec 8.5, Eq. 17. The plate tolerance in model units, scaled into the unit cube.
+      const auto box = boundingBox(mesh.loaded.mesh);
+      const PrintSettings ps = resolvePrintOptions(options.print, (box[1] - box[0]).maxCoeff());
+      sets = printCandidateSets(mesh.unit, mesh.normals, mesh.areas, directions, ps.overhangAngle,
+                                ps.baseTolerance * mesh.toUnit.scale, progress);
+    } else {
+      FaceSetOptions fopt;
+      fopt.gamma = options.gamma;
+      sets = buildCandidateSets(mesh.unit, mesh.topology, directions, fopt, progress);
+    }
   }
   if (options.buildVolume) {
     const StageTimer timer(times, "build volume");
@@ -280,7 +306,7 @@ std::vector<CandidateSet> computeCandidateSets(const PreparedMesh& mesh, const s
     sets = trimToBuildVolume(mesh.unit, mesh.topology, std::move(sets), bopt);
     progress.report("build volume", 1.0);
   }
-  {
+  if (!print) {
     const StageTimer timer(times, "occlusion");
     markOccludedFaces(mesh.unit, mesh.topology, sets, OcclusionOptions{}, progress);
   }
@@ -295,7 +321,9 @@ SegmentationProblem makeProblem(const PreparedMesh& mesh, const std::vector<Cand
   problem.sets = &sets;
   problem.constraints = constraints;
   problem.lambda = options.lambda;
-  problem.shell = options.shell;
+  const bool print = options.process == Process::Print;
+  problem.shell = options.shell && !print;  // Sec 8.5: printed layer by layer, (C3) does not apply
+  problem.seamCost = print ? SeamCost::Planar : SeamCost::Length;  // Eq. 18 favours flat bases
   return problem;
 }
 
@@ -304,6 +332,7 @@ DeformedResult deformAndRemesh(const PreparedMesh& mesh, const std::vector<Candi
                                const PipelineOptions& options, const Progress& progress, StageTimes* times) {
   DeformedResult out;
   out.parts = extractParts(mesh.topology, labels, sets, &out.facePart);
+  if (options.process == Process::Print) return undeformedParts(mesh, std::move(out));
   std::vector<Vec3> directions;
   for (const Part& p : out.parts) directions.push_back(p.direction);
   const int numParts = static_cast<int>(out.parts.size());

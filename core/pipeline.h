@@ -14,6 +14,7 @@
 #include "core/mill.h"
 #include "core/mold.h"
 #include "core/parts.h"
+#include "core/print.h"
 #include "core/process.h"
 #include "core/progress.h"
 
@@ -31,6 +32,7 @@ struct PipelineOptions {
   LengthUnit units = LengthUnit::Model; ///< unit label written into every output (--units); nothing is scaled
   MillOptions mill;                     ///< --process mill: tool radius, stepover, feed, ... (core/mill.h)
   MoldOptions mold;                     ///< --process mold: wall, spout, pouring direction (core/mold.h)
+  PrintOptions print;                   ///< --process print: overhang angle, base tolerance (core/print.h)
   bool requireRemovable = false;        ///< --process mold: when the pieces do not come apart, segment again with
                                         ///< the blocked pieces' labels barred (runPipeline), up to repairRounds times
   double gamma = 0.05;          ///< Sec 4.1: max projected area of an absorbed complement component, unit-cube units
@@ -86,12 +88,16 @@ struct StageTimes {
   void add(const std::string& name, double seconds) { stages.emplace_back(name, seconds); }
 };
 
-/// Sec 4 + 4.3: uniform directions plus adaptive refinement.
+/// Sec 4 + 4.3: uniform directions plus adaptive refinement. For --process
+/// print, the uniform ones plus standingDirections (the refinement scores (C1)
+/// components, which print has not).
 std::vector<Vec3> computeDirections(const PreparedMesh& mesh, const PipelineOptions& options,
                                     const Progress& progress = {});
 
 /// Sec 4, 4.1, 4.2, 5: candidate sets with gamma relaxation, build-volume
-/// trimming and occlusion marking. The labels of the segmentation.
+/// trimming and occlusion marking. The labels of the segmentation. For
+/// --process print, Eq. 17's sets instead (printCandidateSets), trimmed to
+/// the build volume, without occlusion ((C2) does not apply).
 std::vector<CandidateSet> computeCandidateSets(const PreparedMesh& mesh, const std::vector<Vec3>& directions,
                                                const PipelineOptions& options, const Progress& progress = {},
                                                StageTimes* times = nullptr);
@@ -100,7 +106,8 @@ std::vector<CandidateSet> computeCandidateSets(const PreparedMesh& mesh, const s
 SegmentationProblem makeProblem(const PreparedMesh& mesh, const std::vector<CandidateSet>& sets,
                                 const UserConstraints& constraints, const PipelineOptions& options);
 
-/// Parts of a labeling after deformation (Sec 6) and remeshing (Sec 6.4).
+/// Parts of a labeling after deformation (Sec 6) and remeshing (Sec 6.4);
+/// for --process print the labelled faces as they are (no height fields needed).
 struct DeformedResult {
   std::vector<Part> parts;          ///< faces index the *input-order* mesh (before remeshing)
   std::vector<int> facePart;        ///< per face of the prepared mesh
@@ -124,6 +131,7 @@ DeformedResult deformAndRemesh(const PreparedMesh& mesh, const std::vector<Candi
 struct PipelineResult {
   std::optional<MillResult> mill;   ///< --process mill: per part solid, height map, G-code, reach (runProcessStage)
   std::optional<MoldResult> mold;   ///< --process mold: per part piece, spout, removal analysis (runProcessStage)
+  std::optional<PrintResult> print; ///< --process print: per part closed piece and its support (runProcessStage)
   PipelineOptions options;
   std::vector<Vec3> directions;
   std::vector<CandidateSet> sets;
@@ -142,7 +150,8 @@ PipelineResult runPipeline(const PreparedMesh& mesh, const UserConstraints& cons
 
 /// The process-specific stage after the parts are final (issue #5): for
 /// --process mill, fills result.mill (timed as stage "mill"); for --process
-/// mold, result.mold (stage "mold"); nothing for --process surface.
+/// mold, result.mold (stage "mold"); for --process print, result.print (stage
+/// "print"); nothing for --process surface.
 /// runPipeline's callers run it before writing; the writer runs it itself
 /// when the process's result is missing.
 void runProcessStage(const PreparedMesh& mesh, PipelineResult& result, const Progress& progress = {});

@@ -7,6 +7,7 @@ const char* processName(Process p) {
     case Process::Surface: return "surface";
     case Process::Mill: return "mill";
     case Process::Mold: return "mold";
+    case Process::Print: return "print";
   }
   return "surface";
 }
@@ -15,6 +16,7 @@ std::optional<Process> parseProcess(const std::string& name) {
   if (name == "surface") return Process::Surface;
   if (name == "mill") return Process::Mill;
   if (name == "mold") return Process::Mold;
+  if (name == "print") return Process::Print;
   return std::nullopt;
 }
 

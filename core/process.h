@@ -9,11 +9,12 @@
 namespace parting {
 
 /// The fabrication process of `parting segment --process`. New processes
-/// (print) are added here and in processName/parseProcess.
+/// are added here and in processName/parseProcess.
 enum class Process {
   Surface,  ///< the parts as surfaces only (part_NN.obj/.stl)
   Mill,     ///< 3-axis milling (Sec 8.2): stock solids, height maps, G-code, unreachable regions
   Mold,     ///< multi-piece casting (Sec 8.1): a mold piece per part, pour spout, removal analysis; the default
+  Print,    ///< support-free 3D printing (Sec 8.5): Eq. 17/18 segmentation, closed print pieces, support report
 };
 
 /// The length unit the user says the model is in (`--units`). parting never
@@ -24,7 +25,7 @@ enum class LengthUnit {
   Millimetre,  ///< "mm"
 };
 
-/// "surface", "mill", "mold".
+/// "surface", "mill", "mold", "print".
 const char* processName(Process p);
 /// The inverse of processName; nullopt for an unknown name.
 std::optional<Process> parseProcess(const std::string& name);

@@ -19,10 +19,19 @@ void runProcessStage(const PreparedMesh& mesh, PipelineResult& r, const Progress
   const auto box = boundingBox(mesh.loaded.mesh);
   const double longestSide = (box[1] - box[0]).maxCoeff();
   const char* stage = processName(r.options.process);
-  if (r.options.process == Process::Mill)
-    r.mill = millParts(parts, directions, resolveMillOptions(r.options.mill, longestSide), progress);
-  else
-    r.mold = moldParts(parts, directions, resolveMoldOptions(r.options.mold, longestSide), progress);
+  switch (r.options.process) {
+    case Process::Mill:
+      r.mill = millParts(parts, directions, resolveMillOptions(r.options.mill, longestSide), progress);
+      break;
+    case Process::Mold:
+      r.mold = moldParts(parts, directions, resolveMoldOptions(r.options.mold, longestSide), progress);
+      break;
+    case Process::Print:
+      r.print = printParts(parts, directions, resolvePrintOptions(r.options.print, longestSide), d.deformed, progress);
+      break;
+    case Process::Surface:
+      break;
+  }
   r.times.add(stage, std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
 }
 

@@ -79,6 +79,19 @@ MoldOptions moldFromJson(const nlohmann::json& j, const std::string& source) {
   return m;
 }
 
+// The print parameters (core/print.h); null = the default rule.
+nlohmann::json printToJson(const PrintOptions& p) {
+  return {{"overhang_angle", p.overhangAngle}, {"base_tolerance", optionalLength(p.baseTolerance)}};
+}
+
+PrintOptions printFromJson(const nlohmann::json& j, const std::string& source) {
+  PrintOptions p;
+  if (!j.is_object()) throw InputError(source, "session \"options.print\" must be an object");
+  readField(j, "overhang_angle", &p.overhangAngle, source);
+  readOptionalLength(j, "base_tolerance", &p.baseTolerance, source);
+  return p;
+}
+
 }  // namespace
 
 nlohmann::json optionsToJson(const PipelineOptions& o) {
@@ -100,6 +113,7 @@ nlohmann::json optionsToJson(const PipelineOptions& o) {
   j["units"] = unitName(o.units);
   j["mill"] = millToJson(o.mill);
   j["mold"] = moldToJson(o.mold);
+  j["print"] = printToJson(o.print);
   j["require_removable"] = o.requireRemovable;
   return j;
 }
@@ -138,6 +152,7 @@ PipelineOptions optionsFromJson(const nlohmann::json& j, const std::string& sour
   }
   if (j.contains("mill") && !j["mill"].is_null()) o.mill = millFromJson(j["mill"], source);
   if (j.contains("mold") && !j["mold"].is_null()) o.mold = moldFromJson(j["mold"], source);
+  if (j.contains("print") && !j["print"].is_null()) o.print = printFromJson(j["print"], source);
   readField(j, "require_removable", &o.requireRemovable, source);
   try {
     validatePipelineOptions(o);

@@ -76,6 +76,8 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{"pourzero", "ok.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n", "--pour-direction 0,0,0",
                 "--pour-direction"},
         BadCase{"pourtext", "ok.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n", "--pour-direction up", "--pour-direction"},
+        BadCase{"overhang", "ok.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n", "--process print --overhang-angle 95",
+                "--overhang-angle"},
         BadCase{"process", "ok.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n", "--process drill", "--process"},
         BadCase{"units", "ok.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n", "--units furlong", "--units"}),
     [](const auto& info) { return info.param.name; });
@@ -205,6 +207,40 @@ TEST(Cli, MoldProcessOnARealMesh) {
 // --require-removable on a scan whose first mold does not come apart (two
 // pieces of bimba at 200 directions are blocked by the cast): barring their
 // directions yields one that does, and the run says how many rounds it took.
+TEST(Cli, PrintProcessOnARealMeshTellsTheTruth) {
+  // Sec 8.5 on a scan: every part keeps Eq. 17 along its direction, every
+  // support figure in result.json is what the written piece needs, and a
+  // piece that is not a valid solid (caps of very uneven seams can cut the
+  // part) is named in the summary and fails the run with exit 1.
+  const auto mesh = test::sharedMesh("spot.ply");
+  if (!mesh) GTEST_SKIP() << "../shared/meshes/spot.ply not present";
+  const std::string dir = test::scratchDir("cli_print");
+  std::string output;
+  const int rc = test::runCommand(
+      exe() + " segment '" + *mesh + "' -o '" + dir + "/out' --process print --directions 100 --restarts 1", &output);
+  ASSERT_TRUE(rc == 0 || rc == 1) << output;
+  EXPECT_NE(output.find("parting: print_00:"), std::string::npos) << output;
+  std::ifstream in(dir + "/out/result.json");
+  const nlohmann::json result = nlohmann::json::parse(in);
+  EXPECT_EQ(result["process"], "print");
+  bool allSolid = true;
+  for (const auto& part : result["parts"]) {
+    const auto& print = part["print"];
+    ASSERT_TRUE(print.is_object());
+    EXPECT_TRUE(fs::exists(dir + "/out/" + print["solid"].get<std::string>()));
+    allSolid = allSolid && print["solid_check"]["ok"].get<bool>();
+  }
+  EXPECT_EQ(rc == 0, allSolid) << output;
+  if (!allSolid) EXPECT_NE(output.find("SOLID CHECK FAILED"), std::string::npos) << output;
+  test::runCommand(exe() + " check '" + *mesh + "' '" + dir + "/out' --json > '" + dir + "/check.json'");
+  std::ifstream c(dir + "/check.json");
+  const nlohmann::json check = nlohmann::json::parse(c);
+  for (const auto& part : check["parts"])
+    for (const auto& item : part["items"])
+      if (item["name"] == "C1" || item["name"] == "support" || item["name"] == "connected")
+        EXPECT_TRUE(item["ok"].get<bool>()) << part["id"] << " " << item["name"] << ": " << item["detail"];
+}
+
 TEST(Cli, RequireRemovableFindsAMoldThatComesApart) {
   const auto mesh = test::sharedMesh("bimba.ply");
   if (!mesh) GTEST_SKIP() << "../shared/meshes/bimba.ply not present";

@@ -14,16 +14,7 @@ using namespace parting;
 
 namespace {
 
-LoadedMesh asLoaded(const TriMesh& mesh) {
-  LoadedMesh l;
-  l.mesh = mesh;
-  l.path = "(generated)";
-  l.inputTriangles = mesh.numFaces();
-  for (int i = 0; i < mesh.numFaces(); ++i) l.inputToFace.push_back(i);
-  l.flipped.assign(mesh.numFaces(), 0);
-  l.components = 1;
-  return l;
-}
+LoadedMesh asLoaded(const TriMesh& mesh) { return loadedFromMemory(mesh, "(generated)"); }
 
 PipelineOptions fastOptions() {
   PipelineOptions o;

@@ -69,17 +69,19 @@ void parameterSection(EditorState& s) {
   processSection(s);
 }
 
-// Issue #5: the process the export fabricates (the segmentation does not
-// depend on it, so changing it re-plans nothing). Lengths are model units;
-// 0 in a length field means the default rule of core/mill.h / core/mold.h.
+// Issue #5: the process the export fabricates. Mold, mill and surface share
+// one segmentation, so switching among them re-plans nothing; print has its
+// own (Eq. 17/18), so switching to or from it, or its overhang angle,
+// recomputes the candidate sets. Lengths are model units; 0 in a length field
+// means the default rule of core/mill.h / core/mold.h / core/print.h.
 void processSection(EditorState& s) {
   PipelineOptions& o = s.options;
   const PipelineOptions before = o;
   // Combo order; the index is the position in this list.
-  const Process order[] = {Process::Mold, Process::Mill, Process::Surface};
-  const char* processes[] = {"mold (multi-piece)", "mill (3-axis)", "surface (parts only)"};
+  const Process order[] = {Process::Mold, Process::Mill, Process::Print, Process::Surface};
+  const char* processes[] = {"mold (multi-piece)", "mill (3-axis)", "print (support-free)", "surface (parts only)"};
   int process = static_cast<int>(std::find(std::begin(order), std::end(order), o.process) - std::begin(order));
-  if (ImGui::Combo("process", &process, processes, 3)) {
+  if (ImGui::Combo("process", &process, processes, 4)) {
     o.process = order[process];
     commitOptionsChange(s, before, "process");
   }
@@ -99,6 +101,13 @@ void processSection(EditorState& s) {
     length("wall (0 = auto)", o.mold.wall);
     if (ImGui::Checkbox("pour spout", &o.mold.spout)) commitOptionsChange(s, before, "pour spout");
     if (o.mold.spout) length("spout radius (0 = auto)", o.mold.spoutRadius);
+    return;
+  }
+  if (o.process == Process::Print) {
+    float angle = static_cast<float>(o.print.overhangAngle);
+    if (ImGui::SliderFloat("overhang angle", &angle, 0.0f, 89.0f, "%.0f deg")) o.print.overhangAngle = angle;
+    trackEdit(s, "overhang angle");
+    length("base tolerance (0 = auto)", o.print.baseTolerance);
     return;
   }
   if (o.process != Process::Mill) return;

@@ -1,0 +1,726 @@
+#include "core/print.h"
+
+#include "core/cgal_mesh.h"
+#include "core/drop_cutter.h"
+#include "core/errors.h"
+#include "core/height_field_solid.h"
+#include "core/mesh_io.h"
+#include "core/polygon_triangulation.h"
+
+#include <algorithm>
+#include <array>
+#include <atomic>
+#include <cmath>
+#include <limits>
+#include <numeric>
+#include <tuple>
+#include <unordered_map>
+#include <unordered_set>
+
+#include <CGAL/Exact_predicates_exact_constructions_kernel.h>
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/Polygon_mesh_processing/clip.h>
+#include <CGAL/Polygon_mesh_processing/self_intersections.h>
+
+#include <tbb/parallel_for.h>
+
+namespace parting {
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+// A plate face's normal is within a degree of -d (see printCandidateSets).
+const double kCosPlate = std::cos(1.0 * kPi / 180.0);
+// Orientation tests of unit normals against cos(alpha_hang) tolerate round-off.
+constexpr double kCosSlack = 1e-9;
+// Share of the longest side faces may lie above the plate and still rest on it.
+constexpr double kDefaultBaseTolerance = 0.002;
+
+uint64_t hashFaces(const std::vector<int>& faces) {
+  uint64_t h = 1469598103934665603ull;
+  for (const int f : faces) h = (h ^ static_cast<uint32_t>(f)) * 1099511628211ull;
+  return h;
+}
+
+// Drops empty sets and sets with the same faces as an earlier one.
+void dropDuplicateSets(std::vector<CandidateSet>& sets) {
+  std::vector<uint64_t> hash(sets.size());
+  for (size_t i = 0; i < sets.size(); ++i) hash[i] = hashFaces(sets[i].faces);
+  std::vector<size_t> order(sets.size());
+  std::iota(order.begin(), order.end(), size_t(0));
+  std::sort(order.begin(), order.end(), [&](size_t a, size_t b) { return hash[a] != hash[b] ? hash[a] < hash[b] : a < b; });
+  std::vector<char> keep(sets.size(), 1);
+  for (size_t i = 0; i < order.size(); ++i) {
+    const size_t a = order[i];
+    if (sets[a].faces.empty()) keep[a] = 0;
+    for (size_t j = i + 1; keep[a] && j < order.size() && hash[order[j]] == hash[a]; ++j)
+      if (keep[order[j]] && sets[order[j]].faces == sets[a].faces) keep[order[j]] = 0;
+  }
+  size_t n = 0;
+  for (size_t i = 0; i < sets.size(); ++i)
+    if (keep[i] && n++ != i) sets[n - 1] = std::move(sets[i]);  // never self-move: it may empty the set
+  sets.resize(n);
+}
+
+uint64_t edgeKey(int a, int b) {
+  return uint64_t(static_cast<uint32_t>(std::min(a, b))) << 32 | static_cast<uint32_t>(std::max(a, b));
+}
+
+// The part without its "ears": faces with two or three edges on the
+// boundary. An ear's cap triangle would be the ear itself reversed (two
+// faces on one spot, four on its inner edge: not manifold), so the ear and
+// its cap enclose next to nothing and both are left out; the loop then runs
+// along the ear's third edge. Repeated, as removing an ear can expose
+// another. Unused vertices are dropped. Returns how many faces went.
+int removeEars(TriMesh& part) {
+  int removed = 0;
+  for (bool changed = true; changed && part.numFaces() > 1;) {
+    changed = false;
+    std::unordered_map<uint64_t, int> uses;
+    uses.reserve(part.F.size() * 3);
+    for (const Face& t : part.F)
+      for (int k = 0; k < 3; ++k) ++uses[edgeKey(t[k], t[(k + 1) % 3])];
+    std::vector<Face> kept;
+    kept.reserve(part.F.size());
+    for (const Face& t : part.F) {
+      int boundary = 0;
+      for (int k = 0; k < 3; ++k) boundary += uses[edgeKey(t[k], t[(k + 1) % 3])] == 1;
+      if (boundary >= 2 && kept.size() + 1 < part.F.size()) {
+        changed = true;
+        ++removed;
+        continue;
+      }
+      kept.push_back(t);
+    }
+    part.F = std::move(kept);
+  }
+  if (removed == 0) return 0;
+  std::vector<int> index(part.V.size(), -1);
+  TriMesh compact;
+  for (Face& t : part.F)
+    for (int& v : t) {
+      if (index[v] < 0) index[v] = compact.numVertices(), compact.V.push_back(part.V[v]);
+      v = index[v];
+    }
+  part.V = std::move(compact.V);
+  return removed;
+}
+
+// One boundary loop closed by a surface, the loop's vertices reused.
+struct Cap {
+  std::vector<Face> faces;      // index the part's vertices, plus `extra` appended after them
+  std::vector<Vec3> extra;      // interior points, or a fan's centre
+  bool fan = false;             // closed by a fan: the loop's projection could not be triangulated
+  Vec3 normal = Vec3::Zero();   // unit outward normal of the loop's best plane (zero if degenerate)
+  double area = 0.0;
+  double flatness = 0.0;        // largest distance of a loop vertex from that plane
+};
+
+// The cap of one loop. Boundary edges run a->b in their face's winding, so the
+// cap runs each b->a: its outward side is opposite the loop's Newell normal.
+// Triangulated in the loop's best plane on the loop's own vertices
+// (Sec 8.5: "triangulate the base planes"); a fan around the centroid when the
+// loop does not project to a simple polygon there.
+// `partEdges` holds the part's edges (edgeKey): a cap chord that is also an
+// edge inside the part would give that edge four faces, so such a
+// triangulation is refused for the fan too.
+// Points on a square grid strictly inside the polygon `loop` (2D, closed),
+// clear of its edges by half the spacing: the spacing twice the mean edge
+// length, coarser if that would give more than kMaxPoints.
+std::vector<Vec2> interiorGrid(const std::vector<Vec2>& loop) {
+  constexpr size_t kMaxPoints = 4000;
+  const size_t n = loop.size();
+  double perimeter = 0.0, area = 0.0;
+  Vec2 lo = loop[0], hi = loop[0];
+  for (size_t i = 0; i < n; ++i) {
+    const Vec2 &a = loop[i], &b = loop[(i + 1) % n];
+    perimeter += (b - a).norm();
+    area += 0.5 * (a.x() * b.y() - a.y() * b.x());
+    lo = lo.cwiseMin(a), hi = hi.cwiseMax(a);
+  }
+  double spacing = 2.0 * perimeter / n;
+  spacing = std::max(spacing, std::sqrt(std::abs(area) / kMaxPoints));
+  if (!(spacing > 0.0)) return {};
+  const auto clear = [&](const Vec2& p) {
+    bool inside = false;
+    for (size_t i = 0; i < n; ++i) {
+      const Vec2 &a = loop[i], &b = loop[(i + 1) % n];
+      if ((a.y() > p.y()) != (b.y() > p.y()) && p.x() < a.x() + (p.y() - a.y()) * (b.x() - a.x()) / (b.y() - a.y()))
+        inside = !inside;
+      const Vec2 ab = b - a;
+      const double t = ab.squaredNorm() > 0.0 ? std::clamp((p - a).dot(ab) / ab.squaredNorm(), 0.0, 1.0) : 0.0;
+      if ((a + t * ab - p).norm() < 0.5 * spacing) return false;
+    }
+    return inside;
+  };
+  std::vector<Vec2> out;
+  for (double y = lo.y() + 0.5 * spacing; y < hi.y(); y += spacing)
+    for (double x = lo.x() + 0.5 * spacing; x < hi.x(); x += spacing)
+      if (clear({x, y})) out.emplace_back(x, y);
+  return out;
+}
+
+// How a loop is closed: triangulated in its own best plane, triangulated in
+// the plane normal to the part's direction (closer to the surface where the
+// seam follows a layer), or fanned around its centre. (Leaving out the faces
+// along a seam that lie beyond its cap was tried: on bimba it ate half of
+// small pieces and fixed none of the large ones.)
+enum class CapStyle { kLoopPlane, kDirectionPlane, kFan };
+
+// Centre and outward unit normal (opposite the Newell normal, see closeLoop) of a loop's best plane.
+std::pair<Vec3, Vec3> loopPlane(const TriMesh& part, const std::vector<int>& loop) {
+  Vec3 centre = Vec3::Zero(), newell = Vec3::Zero();
+  for (const int v : loop) centre += part.V[v];
+  centre /= static_cast<double>(loop.size());
+  for (size_t i = 0; i < loop.size(); ++i)
+    newell += (part.V[loop[i]] - centre).cross(part.V[loop[(i + 1) % loop.size()]] - centre);
+  return {centre, newell.norm() > 0.0 ? Vec3(-newell.normalized()) : Vec3::Zero()};
+}
+
+
+Cap closeLoop(const TriMesh& part, const std::vector<int>& loop, int firstExtraIndex,
+              const std::unordered_set<uint64_t>& partEdges, CapStyle style, const Vec3& direction) {
+  Cap cap;
+  const size_t n = loop.size();
+  Vec3 centre;
+  std::tie(centre, cap.normal) = loopPlane(part, loop);
+  for (const int v : loop) cap.flatness = std::max(cap.flatness, std::abs((part.V[v] - centre).dot(cap.normal)));
+
+  bool triangulated = false;
+  // The plane the loop is triangulated in, facing the cap's way.
+  const Vec3 plane = style == CapStyle::kDirectionPlane && direction.dot(cap.normal) != 0.0
+                         ? Vec3(direction.dot(cap.normal) > 0.0 ? direction : -direction)
+                         : cap.normal;
+  if (style != CapStyle::kFan && plane.norm() > 0.0 && n >= 3) {
+    const Vec3 u = plane.unitOrthogonal(), w = plane.cross(u);  // u x w = normal: CCW faces face outward
+    std::vector<Vec2> points(n);
+    std::vector<double> height(n);
+    for (size_t i = 0; i < n; ++i) {
+      const Vec3 q = part.V[loop[i]] - centre;
+      points[i] = {u.dot(q), w.dot(q)};
+      height[i] = plane.dot(q);
+    }
+    std::vector<int> cycle(n);
+    std::iota(cycle.begin(), cycle.end(), 0);
+    const std::vector<Vec2> inner = interiorGrid(points);
+    std::vector<int> interior(inner.size());
+    std::iota(interior.begin(), interior.end(), static_cast<int>(n));
+    points.insert(points.end(), inner.begin(), inner.end());
+    try {
+      const std::vector<Face> faces = triangulateCycles({cycle}, points, n, interior);
+      // A chord joins loop positions i, j (not interior points) that are not neighbours along the loop.
+      const auto chordInPart = [&](int i, int j) {
+        const int gap = std::abs(i - j), size = static_cast<int>(n);
+        return i < size && j < size && gap != 1 && gap != size - 1 && partEdges.count(edgeKey(loop[i], loop[j]));
+      };
+      bool clash = false;
+      for (const Face& t : faces)
+        for (int k = 0; k < 3; ++k) clash = clash || chordInPart(t[k], t[(k + 1) % 3]);
+      if (faces.size() == n - 2 + 2 * inner.size() && !clash) {
+        // Interior points follow the loop's heights (inverse-distance
+        // weights): a non-flat seam gets a cap that bends with it instead of
+        // long flat triangles that cut the surface next to the loop.
+        for (const Vec2& p : inner) {
+          double sum = 0.0, weights = 0.0;
+          for (size_t i = 0; i < n; ++i) {
+            const double wgt = 1.0 / std::max((points[i] - p).squaredNorm(), 1e-300);
+            sum += wgt * height[i];
+            weights += wgt;
+          }
+          cap.extra.push_back(centre + p.x() * u + p.y() * w + (sum / weights) * plane);
+        }
+        const auto vertex = [&](int i) { return i < static_cast<int>(n) ? loop[i] : firstExtraIndex + i - static_cast<int>(n); };
+        for (const Face& t : faces) cap.faces.push_back({vertex(t[0]), vertex(t[1]), vertex(t[2])});
+        triangulated = true;
+      }
+    } catch (const std::exception&) {
+      // the loop crosses itself in its plane: fan below
+    }
+  }
+  if (!triangulated) {
+    cap.fan = true;
+    cap.extra.assign(1, centre);
+    for (size_t i = 0; i < n; ++i) cap.faces.push_back({firstExtraIndex, loop[(i + 1) % n], loop[i]});
+  }
+  const auto point = [&](int v) { return v < firstExtraIndex ? part.V[v] : cap.extra[v - firstExtraIndex]; };
+  for (const Face& t : cap.faces)
+    cap.area += 0.5 * (point(t[1]) - point(t[0])).cross(point(t[2]) - point(t[0])).norm();
+  return cap;
+}
+
+// Better orientation: less support area, then fewer islands, then more on the plate.
+bool lessSupport(const SupportReport& a, const SupportReport& b) {
+  const double scale = 1e-9 * std::max({a.supportArea, b.supportArea, a.baseArea, b.baseArea, 1e-300});
+  if (std::abs(a.supportArea - b.supportArea) > scale) return a.supportArea < b.supportArea;
+  if (a.islands != b.islands) return a.islands < b.islands;
+  return a.baseArea > b.baseArea + scale;
+}
+
+// The part closed by a cap on each boundary loop; fills the cap fields of `piece`.
+TriMesh closedPart(const TriMesh& part, CapStyle style, PrintPiece& piece, std::vector<Vec3>& capNormals) {
+  TriMesh solid = part;
+  piece.earsRemoved = removeEars(solid);
+  const TriMesh shaved = solid;
+  std::unordered_set<uint64_t> partEdges;
+  for (const Face& t : shaved.F)
+    for (int k = 0; k < 3; ++k) partEdges.insert(edgeKey(t[k], t[(k + 1) % 3]));
+  piece.caps = 0;
+  piece.capArea = piece.capFlatness = 0.0;
+  piece.problem.clear();
+  capNormals.clear();
+  const std::vector<std::vector<int>> loops = boundaryLoops(shaved);
+  if (loops.empty() && !boundaryEdges(shaved).empty())
+    piece.problem = "two boundary loops touch at a vertex: the part cannot be closed";
+  for (const std::vector<int>& loop : loops) {
+    const Cap cap = closeLoop(shaved, loop, solid.numVertices(), partEdges, style, piece.direction);
+    solid.V.insert(solid.V.end(), cap.extra.begin(), cap.extra.end());
+    solid.F.insert(solid.F.end(), cap.faces.begin(), cap.faces.end());
+    ++piece.caps;
+    piece.capArea += cap.area;
+    piece.capFlatness = std::max(piece.capFlatness, cap.flatness);
+    if (style != CapStyle::kFan && cap.fan && piece.problem.empty())
+      piece.problem = "a boundary loop of " + std::to_string(loop.size()) +
+                      " vertices has no flat triangulation of its own; closed by a fan around its centre";
+    if (cap.normal.norm() > 0.0) capNormals.push_back(cap.normal);
+  }
+  return solid;
+}
+
+// The piece with the given caps: oriented, placed, rounded and checked.
+void placePiece(const TriMesh& solid, const std::vector<Vec3>& capNormals, const PrintSettings& settings,
+                PrintPiece& piece) {
+  // The build direction: the label's, standing on a cap (a flat seam between
+  // two labels is normal to neither exactly), or on a flat region of the
+  // part, whichever needs least support and then rests on the most area.
+  Vec3 up = piece.direction;
+  piece.standsOn = "direction";
+  SupportReport best = printSupport(solid, up, settings);
+  const auto consider = [&](const Vec3& candidate, const char* stance) {
+    const SupportReport s = printSupport(solid, candidate, settings);
+    if (lessSupport(s, best)) best = s, up = candidate, piece.standsOn = stance;
+  };
+  for (const Vec3& n : capNormals) consider(-n, "cap");
+  for (const Vec3& d : standingDirections(faceNormals(solid), faceAreas(solid), 0.01, 8)) consider(d, "flat region");
+  piece.frame = fabricationFrame(solid, up);
+  piece.solid = roundedToFloat(toFrame(solid, piece.frame));
+  piece.solidCheck = checkSolid(piece.solid);
+  piece.support = printSupport(piece.solid, Vec3::UnitZ(), settings);
+}
+
+// The part closed and placed with the first cap style that gives a valid solid.
+PrintPiece closedPiece(const TriMesh& part, const Vec3& direction, const PrintSettings& settings) {
+  // A cap triangulated in its loop's plane can cut through the part where the
+  // seam is far from flat; then the other styles, the first valid solid wins.
+  PrintPiece first;
+  for (const CapStyle style : {CapStyle::kLoopPlane, CapStyle::kDirectionPlane, CapStyle::kFan}) {
+    PrintPiece piece;
+    piece.direction = direction.normalized();
+    std::vector<Vec3> capNormals;
+    placePiece(closedPart(part, style, piece, capNormals), capNormals, settings, piece);
+    if (style == CapStyle::kLoopPlane) {
+      if (piece.solidCheck.ok() || piece.caps == 0) return piece;
+      first = std::move(piece);
+      continue;
+    }
+    if (!piece.solidCheck.ok()) continue;
+    piece.problem = style == CapStyle::kFan
+                        ? "the flat caps cut through the part; closed by fans around the loops' centres"
+                        : "the caps in the loops' planes cut through the part; triangulated normal to its direction instead";
+    return piece;
+  }
+  return first;  // every style fails the solid check: report the first
+}
+
+using ExactKernel = CGAL::Exact_predicates_exact_constructions_kernel;
+using ExactMesh = CGAL::Surface_mesh<ExactKernel::Point_3>;
+
+double meshArea(const TriMesh& m) {
+  double a = 0.0;
+  for (int f = 0; f < m.numFaces(); ++f) a += faceArea(m, f);
+  return a;
+}
+
+// The vertex-connected component of each face of `m` (the clip result
+// shares vertices along its cuts); *count receives the number of components.
+std::vector<int> faceComponents(const TriMesh& m, int* count) {
+  std::vector<int> parent(m.V.size());
+  std::iota(parent.begin(), parent.end(), 0);
+  const auto find = [&](int v) {
+    while (parent[v] != v) v = parent[v] = parent[parent[v]];
+    return v;
+  };
+  for (const Face& t : m.F) parent[find(t[1])] = find(t[0]), parent[find(t[2])] = find(t[0]);
+  std::vector<int> id(m.V.size(), -1), component(m.F.size());
+  *count = 0;
+  for (size_t f = 0; f < m.F.size(); ++f) {
+    const int root = find(m.F[f][0]);
+    if (id[root] < 0) id[root] = (*count)++;
+    component[f] = id[root];
+  }
+  return component;
+}
+
+// The component of `clipped` nearest to `inside`, as its own mesh.
+TriMesh componentNear(const TriMesh& clipped, const Vec3& inside) {
+  int count = 0;
+  const std::vector<int> component = faceComponents(clipped, &count);
+  if (count == 0) return {};
+  std::vector<double> nearest(count, std::numeric_limits<double>::infinity());
+  for (int f = 0; f < clipped.numFaces(); ++f) {
+    const Face& t = clipped.F[f];
+    const Vec3 q = closestPointOnTriangle(inside, clipped.V[t[0]], clipped.V[t[1]], clipped.V[t[2]]);
+    nearest[component[f]] = std::min(nearest[component[f]], (q - inside).squaredNorm());
+  }
+  const int keep = static_cast<int>(std::min_element(nearest.begin(), nearest.end()) - nearest.begin());
+  TriMesh piece;
+  std::vector<int> index(clipped.V.size(), -1);
+  for (int f = 0; f < clipped.numFaces(); ++f) {
+    if (component[f] != keep) continue;
+    Face t = clipped.F[f];
+    for (int& v : t) {
+      if (index[v] < 0) index[v] = piece.numVertices(), piece.V.push_back(clipped.V[v]);
+      v = index[v];
+    }
+    piece.F.push_back(t);
+  }
+  return piece;
+}
+
+bool clipBy(ExactMesh& m, const Vec3& centre, const Vec3& normal) {
+  const ExactKernel::Plane_3 plane(ExactKernel::Point_3(centre.x(), centre.y(), centre.z()),
+                                   ExactKernel::Vector_3(normal.x(), normal.y(), normal.z()));
+  return CGAL::Polygon_mesh_processing::clip(m, plane, CGAL::parameters::clip_volume(true));
+}
+
+// Sec 8.5's base planes made exact: the closed input clipped (CGAL, exact
+// constructions) by the best plane of each of the part's seam loops, each
+// keeping the part's side, and of what remains the component the part lies
+// in. Neighbours clip by the same plane from the other side, so their pieces
+// meet on it. Where a seam is not flat the piece gains or loses the band
+// between the seam and its plane. A plane is infinite: what it keeps can
+// stay joined to other parts' material, so while the piece's area exceeds
+// 1.5 x (part + caps), the planes of other seams (`seams`: centre, normal)
+// that do not cut the part clip it further. nullopt (and why) when the area
+// still leaves [0.5, 1.5] x (part + caps) or CGAL fails.
+std::optional<TriMesh> clippedPart(const TriMesh& whole, const TriMesh& part,
+                                   const std::vector<std::pair<Vec3, Vec3>>& seams, std::string* why) {
+  const std::vector<std::vector<int>> loops = boundaryLoops(part);
+  if (loops.empty()) return *why = "its boundary loops touch", std::nullopt;
+  std::vector<std::pair<Vec3, Vec3>> planes;
+  double capArea = 0.0;
+  for (const std::vector<int>& loop : loops) {
+    planes.push_back(loopPlane(part, loop));
+    if (!(planes.back().second.norm() > 0.0)) return *why = "a seam loop has no plane", std::nullopt;
+    Vec3 newell = Vec3::Zero();
+    for (size_t i = 0; i < loop.size(); ++i) newell += part.V[loop[i]].cross(part.V[loop[(i + 1) % loop.size()]]);
+    capArea += 0.5 * newell.norm();
+  }
+  // The part's face deepest inside all its planes picks the component.
+  Vec3 inside = Vec3::Zero();
+  double depth = -std::numeric_limits<double>::infinity();
+  for (const Face& t : part.F) {
+    const Vec3 c = (part.V[t[0]] + part.V[t[1]] + part.V[t[2]]) / 3.0;
+    double d = std::numeric_limits<double>::infinity();
+    for (const auto& [centre, normal] : planes) d = std::min(d, -(c - centre).dot(normal));
+    if (d > depth) depth = d, inside = c;
+  }
+  const double expected = meshArea(part) + capArea;
+  ExactMesh m = toSurfaceMesh<ExactMesh>(whole);
+  try {
+    for (const auto& [centre, normal] : planes)
+      if (!clipBy(m, centre, normal)) return *why = "CGAL could not clip by a seam plane", std::nullopt;
+    size_t next = 0;
+    for (;;) {
+      TriMesh piece = componentNear(fromSurfaceMesh(m), inside);
+      const double area = meshArea(piece);
+      if (area < 0.5 * expected) break;
+      if (area <= 1.5 * expected) return piece;
+      // Another seam's plane with the whole part on one side.
+      bool clipped = false;
+      for (; next < seams.size() && !clipped; ++next) {
+        const auto& [centre, normal] = seams[next];
+        double lo = 0.0, hi = 0.0;
+        for (const Vec3& v : part.V) {
+          const double s = (v - centre).dot(normal);
+          lo = std::min(lo, s), hi = std::max(hi, s);
+        }
+        const double slack = 1e-9 * (1.0 + centre.norm());
+        if (hi <= slack) clipped = clipBy(m, centre, normal);
+        else if (lo >= -slack) clipped = clipBy(m, centre, -normal);
+      }
+      if (!clipped) {
+        *why = "clipping by the seam planes gives a piece of " + std::to_string(area / expected) +
+               " times the part's area with its caps";
+        return std::nullopt;
+      }
+    }
+  } catch (const std::exception& e) {
+    return *why = std::string("CGAL clipping failed: ") + e.what(), std::nullopt;
+  }
+  *why = "clipping by the seam planes cuts the part";
+  return std::nullopt;
+}
+
+// Clipped if the input is a valid solid and that works, else capped.
+PrintPiece printPiece(const TriMesh& part, const Vec3& direction, const PrintSettings& settings,
+                      const TriMesh* whole, const std::vector<std::pair<Vec3, Vec3>>& seams) {
+  const int overhanging = printSupport(part, direction, settings).supportFaces;
+  PrintPiece chosen;
+  std::string why = "the input is not a closed solid free of self-intersections";
+  const std::optional<TriMesh> clipped =
+      whole && !boundaryEdges(part).empty() ? clippedPart(*whole, part, seams, &why) : std::nullopt;
+  if (clipped) {
+    chosen.direction = direction.normalized();
+    std::vector<Vec3> capNormals;
+    for (const std::vector<int>& loop : boundaryLoops(part)) {
+      const auto plane = loopPlane(part, loop);
+      capNormals.push_back(plane.second);
+      ++chosen.caps;
+      for (const int v : loop)
+        chosen.capFlatness = std::max(chosen.capFlatness, std::abs((part.V[v] - plane.first).dot(plane.second)));
+    }
+    placePiece(*clipped, capNormals, settings, chosen);
+    chosen.method = "clipped";
+  }
+  if (!clipped || !chosen.solidCheck.ok()) {
+    PrintPiece capped = closedPiece(part, direction, settings);
+    capped.method = "capped";
+    if (!boundaryEdges(part).empty() && whole)
+      capped.problem = (clipped ? "the clipped piece is not a valid solid" : "not clipped: " + why) +
+                       (capped.problem.empty() ? "" : "; " + capped.problem);
+    if (!clipped || capped.solidCheck.ok()) chosen = std::move(capped);
+  }
+  chosen.overhangFaces = overhanging;
+  return chosen;
+}
+
+}  // namespace
+
+int mergeSmallParts(const TriMesh& mesh, const MeshTopology& topology, const std::vector<double>& areas,
+                    std::vector<Part>& parts, std::vector<int>& facePart) {
+  const int count = static_cast<int>(parts.size());
+  double total = 0.0;
+  for (const double a : areas) total += a;
+  std::vector<double> partArea(count, 0.0);
+  std::vector<int> partFaces(count, 0);
+  for (size_t f = 0; f < facePart.size(); ++f) partArea[facePart[f]] += areas[f], ++partFaces[facePart[f]];
+  std::vector<int> owner(count);  // union-find style: the part each part went into
+  std::iota(owner.begin(), owner.end(), 0);
+  const auto find = [&](int p) {
+    while (owner[p] != p) p = owner[p] = owner[owner[p]];
+    return p;
+  };
+  std::vector<std::vector<int>> members(count);
+  for (size_t f = 0; f < facePart.size(); ++f) members[facePart[f]].push_back(static_cast<int>(f));
+  int merged = 0;
+  std::vector<double> shared(count, 0.0);
+  for (bool again = true; again;) {
+    again = false;
+    int smallest = -1;
+    for (int p = 0; p < count; ++p)
+      if (find(p) == p && partFaces[p] > 0 &&
+          (partFaces[p] < kMinPrintPartFaces || partArea[p] < kMinPrintPartShare * total) &&
+          (smallest < 0 || partArea[p] < partArea[smallest]))
+        smallest = p;
+    if (smallest < 0) break;
+    std::fill(shared.begin(), shared.end(), 0.0);
+    for (const int f : members[smallest])
+      for (const int e : topology.faceEdges[f]) {
+        const int g = topology.otherFace(e, f);
+        if (g < 0 || find(facePart[g]) == smallest) continue;
+        const auto& ev = topology.edgeVertices[e];
+        shared[find(facePart[g])] += (mesh.V[ev[0]] - mesh.V[ev[1]]).norm();
+      }
+    const int into = static_cast<int>(std::max_element(shared.begin(), shared.end()) - shared.begin());
+    if (!(shared[into] > 0.0)) {  // no neighbour (a component of its own): it stays, look no further at it
+      partFaces[smallest] = -partFaces[smallest];
+      again = true;
+      continue;
+    }
+    owner[smallest] = into;
+    for (const int f : members[smallest]) facePart[f] = into;
+    members[into].insert(members[into].end(), members[smallest].begin(), members[smallest].end());
+    members[smallest].clear();
+    partArea[into] += partArea[smallest];
+    partFaces[into] += partFaces[smallest];
+    ++merged;
+    again = true;
+  }
+  if (merged == 0) return 0;
+  // Survivors by decreasing face count (ties: smallest face first), renumbered.
+  std::vector<int> survivors;
+  for (int p = 0; p < count; ++p)
+    if (!members[p].empty()) {
+      std::sort(members[p].begin(), members[p].end());
+      survivors.push_back(p);
+    }
+  std::sort(survivors.begin(), survivors.end(), [&](int a, int b) {
+    return members[a].size() != members[b].size() ? members[a].size() > members[b].size()
+                                                  : members[a].front() < members[b].front();
+  });
+  std::vector<Part> out;
+  std::vector<int> newId(count, -1);
+  for (const int p : survivors) {
+    newId[p] = static_cast<int>(out.size());
+    out.push_back({parts[p].label, parts[p].direction, members[p]});
+  }
+  for (int& p : facePart) p = newId[p];
+  parts = std::move(out);
+  return merged;
+}
+
+void validatePrintOptions(const PrintOptions& o) {
+  if (!(std::isfinite(o.overhangAngle) && o.overhangAngle >= 0.0 && o.overhangAngle < 90.0))
+    throw InputError("invalid parameter: --overhang-angle must be in [0, 90) degrees from vertical");
+  if (o.baseTolerance && !(std::isfinite(*o.baseTolerance) && *o.baseTolerance >= 0.0))
+    throw InputError("invalid parameter: --base-tolerance must be a non-negative length");
+}
+
+std::vector<Vec3> standingDirections(const std::vector<Vec3>& normals, const std::vector<double>& areas,
+                                     double minShare, int maxCount) {
+  // Normals rounded to a grid of 1/64 per component (under a degree) group
+  // the faces of one plane; sorting the keys keeps this O(F log F).
+  constexpr double kCells = 64.0;
+  struct Entry {
+    std::array<int, 3> key;
+    int face;
+  };
+  std::vector<Entry> entries;
+  entries.reserve(normals.size());
+  double total = 0.0;
+  for (size_t f = 0; f < normals.size(); ++f) {
+    total += areas[f];
+    if (!(areas[f] > 0.0)) continue;
+    const Vec3 q = normals[f] * kCells;
+    entries.push_back({{int(std::lround(q.x())), int(std::lround(q.y())), int(std::lround(q.z()))}, int(f)});
+  }
+  std::sort(entries.begin(), entries.end(), [](const Entry& a, const Entry& b) { return a.key < b.key; });
+  std::vector<std::pair<double, Vec3>> regions;  // area, area-weighted normal
+  for (size_t i = 0; i < entries.size();) {
+    size_t j = i;
+    double area = 0.0;
+    Vec3 n = Vec3::Zero();
+    for (; j < entries.size() && entries[j].key == entries[i].key; ++j) {
+      area += areas[entries[j].face];
+      n += areas[entries[j].face] * normals[entries[j].face];
+    }
+    if (area >= minShare * total && n.norm() > 0.0) regions.emplace_back(area, n.normalized());
+    i = j;
+  }
+  std::sort(regions.begin(), regions.end(), [](const auto& a, const auto& b) { return a.first > b.first; });
+  std::vector<Vec3> out;
+  for (size_t i = 0; i < regions.size() && static_cast<int>(out.size()) < maxCount; ++i) out.push_back(-regions[i].second);
+  return out;
+}
+
+double PrintSettings::cosLimit() const { return std::cos(overhangAngle * kPi / 180.0); }
+
+PrintSettings resolvePrintOptions(const PrintOptions& o, double longestSide) {
+  PrintSettings s;
+  s.overhangAngle = o.overhangAngle;
+  s.baseTolerance = o.baseTolerance ? *o.baseTolerance : kDefaultBaseTolerance * longestSide;
+  return s;
+}
+
+std::vector<CandidateSet> printCandidateSets(const TriMesh& mesh, const std::vector<Vec3>& normals,
+                                             const std::vector<double>& areas, const std::vector<Vec3>& directions,
+                                             double overhangAngle, double plateTolerance, const Progress& progress) {
+  const double cosLimit = std::cos(overhangAngle * kPi / 180.0);
+  std::vector<CandidateSet> sets(directions.size());
+  std::atomic<int> done{0};
+  std::atomic<bool> cancelled{false};
+  tbb::parallel_for(size_t(0), directions.size(), [&](size_t l) {
+    if (cancelled || progress.cancelled()) {
+      cancelled = true;
+      return;
+    }
+    CandidateSet& s = sets[l];
+    const Vec3 d = directions[l].normalized();
+    s.direction = d;
+    double lowest = std::numeric_limits<double>::infinity();
+    for (const Vec3& p : mesh.V) lowest = std::min(lowest, d.dot(p));
+    for (int f = 0; f < mesh.numFaces(); ++f) {
+      const double c = d.dot(normals[f]);
+      bool allowed = c >= -cosLimit - kCosSlack;  // Eq. 17
+      if (!allowed && c <= -kCosPlate) {
+        const Face& t = mesh.F[f];
+        allowed = std::max({d.dot(mesh.V[t[0]]), d.dot(mesh.V[t[1]]), d.dot(mesh.V[t[2]])}) <= lowest + plateTolerance;
+      }
+      if (!allowed) continue;
+      s.faces.push_back(f);
+      s.area += areas[f];
+    }
+    s.flags.assign(s.faces.size(), 0);  // (C2) does not apply: no flipped or occluded faces, no Eq. 7 hard terms
+    progress.report("print sets", double(++done) / directions.size());
+  });
+  if (cancelled) throw Cancelled();
+  dropDuplicateSets(sets);
+  return sets;
+}
+
+SupportReport printSupport(const TriMesh& solid, const Vec3& upIn, const PrintSettings& settings) {
+  SupportReport r;
+  if (solid.V.empty() || !(upIn.norm() > 0.0)) return r;
+  const Vec3 up = upIn.normalized();
+  std::vector<double> h(solid.V.size());
+  double lowest = std::numeric_limits<double>::infinity();
+  for (size_t v = 0; v < h.size(); ++v) lowest = std::min(lowest, h[v] = up.dot(solid.V[v]));
+  const double plate = lowest + settings.baseTolerance, cosLimit = settings.cosLimit();
+  std::vector<char> hasLowerOrEqual(h.size(), 0);
+  for (const Face& t : solid.F) {
+    for (int k = 0; k < 3; ++k) {
+      const int a = t[k], b = t[(k + 1) % 3];
+      if (h[b] <= h[a]) hasLowerOrEqual[a] = 1;
+      if (h[a] <= h[b]) hasLowerOrEqual[b] = 1;
+    }
+    const Vec3 n = (solid.V[t[1]] - solid.V[t[0]]).cross(solid.V[t[2]] - solid.V[t[0]]);
+    const double area = 0.5 * n.norm();
+    if (!(area > 0.0)) continue;
+    if (std::max({h[t[0]], h[t[1]], h[t[2]]}) <= plate) {
+      r.baseArea += area;
+    } else if (up.dot(n) < (-cosLimit - kCosSlack) * n.norm()) {  // Eq. 17 violated above the plate
+      r.supportArea += area;
+      ++r.supportFaces;
+    }
+  }
+  for (size_t v = 0; v < h.size(); ++v) r.islands += !hasLowerOrEqual[v] && h[v] > plate;
+  return r;
+}
+
+double PrintResult::supportArea() const {
+  double a = 0.0;
+  for (const PrintPiece& p : pieces) a += p.support.supportArea;
+  return a;
+}
+
+bool PrintResult::supportFree() const {
+  return std::all_of(pieces.begin(), pieces.end(), [](const PrintPiece& p) { return p.support.supportFree(); });
+}
+
+bool PrintResult::allSolid() const {
+  return std::all_of(pieces.begin(), pieces.end(), [](const PrintPiece& p) { return p.solidCheck.ok(); });
+}
+
+PrintResult printParts(const std::vector<TriMesh>& parts, const std::vector<Vec3>& directions,
+                       const PrintSettings& settings, const TriMesh& whole, const Progress& progress) {
+  PrintResult result;
+  result.settings = settings;
+  result.pieces.resize(parts.size());
+  progress.report("print", 0.0);
+  // Clipping needs the whole input as a valid solid: closed, no self-intersections.
+  using Inexact = CGAL::Surface_mesh<CGAL::Exact_predicates_inexact_constructions_kernel::Point_3>;
+  const bool solidInput =
+      boundaryEdges(whole).empty() && !CGAL::Polygon_mesh_processing::does_self_intersect(toSurfaceMesh<Inexact>(whole));
+  std::vector<std::pair<Vec3, Vec3>> seams;  // every part's loops' planes
+  for (const TriMesh& part : parts)
+    for (const std::vector<int>& loop : boundaryLoops(part)) seams.push_back(loopPlane(part, loop));
+  // Serial: CGAL's lazy exact kernel, which the clipping uses, is not thread-safe.
+  for (size_t i = 0; i < parts.size(); ++i) {
+    progress.checkCancel();
+    result.pieces[i] = printPiece(parts[i], directions[i], settings, solidInput ? &whole : nullptr, seams);
+    progress.report("print", double(i + 1) / parts.size());
+  }
+  return result;
+}
+
+}  // namespace parting

@@ -1,0 +1,237 @@
+// Support-free printing (core/print.h, Sec 8.5): Eq. 17's sets, Eq. 18's seam
+// cost in the solver, the closed print pieces and their support measure, on
+// constructed shapes whose answers are known.
+#include "core/alpha_expansion.h"
+#include "core/mesh_io.h"
+#include "core/pipeline.h"
+#include "core/print.h"
+#include "core/print_check.h"
+#include "core/solid_check.h"
+#include "tests/support.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <set>
+
+using namespace parting;
+
+namespace {
+
+PrintSettings settings(double angle = 45.0, double tolerance = 1e-6) {
+  PrintSettings s;
+  s.overhangAngle = angle;
+  s.baseTolerance = tolerance;
+  return s;
+}
+
+PipelineResult printRun(const TriMesh& mesh, PipelineOptions o = {}) {
+  o.process = Process::Print;
+  o.directions = 100;
+  o.restarts = 2;
+  const PreparedMesh prepared = prepareMesh(loadedFromMemory(mesh, "(generated)"));
+  PipelineResult r = runPipeline(prepared, {}, o);
+  runProcessStage(prepared, r);
+  return r;
+}
+
+// A cone standing on its base disc, apex up, half-angle given: its sides lean
+// inward, its base rests on the plate.
+TriMesh makeCone(int segments, double radius, double height) {
+  TriMesh m;
+  m.V.push_back({0, 0, height});
+  m.V.push_back({0, 0, 0});
+  for (int i = 0; i < segments; ++i) {
+    const double a = 2.0 * M_PI * i / segments;
+    m.V.push_back({radius * std::cos(a), radius * std::sin(a), 0.0});
+  }
+  for (int i = 0; i < segments; ++i) {
+    const int a = 2 + i, b = 2 + (i + 1) % segments;
+    m.F.push_back({0, a, b});
+    m.F.push_back({1, b, a});
+  }
+  return m;
+}
+
+}  // namespace
+
+TEST(Print, SetsKeepEq17AndThePlate) {
+  const TriMesh cube = test::makeBox(1, 1, 1, 2);
+  const std::vector<Vec3> normals = faceNormals(cube);
+  const std::vector<double> areas = faceAreas(cube);
+  // Along +z every face qualifies: the sides are vertical, the bottom rests on the plate.
+  const std::vector<CandidateSet> sets = printCandidateSets(cube, normals, areas, {Vec3::UnitZ()}, 45.0, 1e-9);
+  ASSERT_EQ(sets.size(), 1u);
+  EXPECT_EQ(static_cast<int>(sets[0].faces.size()), cube.numFaces());
+  // Along the diagonal the three faces turned away from it have d.n = -0.577:
+  // within 45 degrees of overhang (-0.707), so every face passes Eq. 17, and
+  // the set equals the first: duplicates are dropped.
+  EXPECT_EQ(printCandidateSets(cube, normals, areas, {Vec3::UnitZ(), Vec3(1, 1, 1).normalized()}, 45.0, 1e-9).size(),
+            1u);
+  // Lifted off the plate, +z loses the bottom.
+  EXPECT_EQ(static_cast<int>(printCandidateSets(cube, normals, areas, {Vec3::UnitZ()}, 45.0, -1.0)[0].faces.size()),
+            cube.numFaces() - 8);
+  // At 60 degrees (-0.5) they overhang, and none of them is on the plate
+  // (the lowest point along the diagonal is a corner).
+  const std::vector<CandidateSet> strict =
+      printCandidateSets(cube, normals, areas, {Vec3(1, 1, 1).normalized()}, 60.0, 1e-9);
+  ASSERT_EQ(strict.size(), 1u);
+  for (const int f : strict[0].faces) EXPECT_GE(normals[f].dot(Vec3(1, 1, 1).normalized()), -0.5 - 1e-9);
+  EXPECT_EQ(static_cast<int>(strict[0].faces.size()), cube.numFaces() / 2);
+  for (const CandidateSet& s : sets)
+    for (const uint8_t flag : s.flags) EXPECT_EQ(flag, 0);  // (C2) does not apply: no no-seam flags
+}
+
+TEST(Print, PlanarSeamCostIsEq18ScaledByLength) {
+  // Two triangles sharing the edge along x; labels along z and along x.
+  TriMesh m;
+  m.V = {{0, 0, 0}, {2, 0, 0}, {1, 1, 0}, {1, -1, 0}};
+  m.F = {{0, 1, 2}, {1, 0, 3}};
+  const MeshTopology topology = buildTopology(m);
+  std::vector<CandidateSet> sets(2);
+  sets[0].direction = Vec3::UnitZ();
+  sets[1].direction = Vec3::UnitX();
+  for (CandidateSet& s : sets) s.faces = {0, 1}, s.flags = {0, 0};
+  SegmentationProblem problem;
+  problem.mesh = &m;
+  problem.topology = &topology;
+  problem.sets = &sets;
+  problem.lambda = 0.0;
+  problem.shell = false;
+  problem.seamCost = SeamCost::Planar;
+  // |e| = 2, d_0.u = 0, d_1.u = 1: 2 (0.1 + 0 + 1).
+  EXPECT_NEAR(evaluateEnergy(problem, {0, 1}).seam, 2.0 * (kPlanarSeamBias + 1.0), 1e-12);
+  problem.seamCost = SeamCost::Length;
+  EXPECT_NEAR(evaluateEnergy(problem, {0, 1}).seam, 2.0, 1e-12);
+}
+
+TEST(Print, SolverLowersEq18EnergyAndTracksItExactly) {
+  // On a sphere with many labels the solver's incremental energy must equal
+  // Eq. 5 with Eq. 18 evaluated from scratch, and expansions only lower it.
+  const TriMesh sphere = test::makeSphere(12, 24);
+  const MeshTopology topology = buildTopology(sphere);
+  const std::vector<Vec3> normals = faceNormals(sphere);
+  const std::vector<double> areas = faceAreas(sphere);
+  std::vector<Vec3> dirs;
+  for (int i = 0; i < 12; ++i) {
+    const double t = std::acos(1.0 - 2.0 * (i + 0.5) / 12), p = 2.4 * i;
+    dirs.push_back({std::sin(t) * std::cos(p), std::sin(t) * std::sin(p), std::cos(t)});
+  }
+  const std::vector<CandidateSet> sets = printCandidateSets(sphere, normals, areas, dirs, 45.0, 1e-9);
+  SegmentationProblem problem;
+  problem.mesh = &sphere;
+  problem.topology = &topology;
+  problem.sets = &sets;
+  problem.lambda = 0.05;
+  problem.shell = false;
+  problem.seamCost = SeamCost::Planar;
+  AlphaExpansionSolver solver(problem);
+  solver.initializeRandom(7);
+  Energy last = solver.energy();
+  for (int i = 0; i < 200; ++i) {
+    const ExpansionStep step = solver.step();
+    const Energy now = solver.energy();
+    EXPECT_FALSE(last < now) << "step " << i << " raised the energy";
+    const Energy fresh = evaluateEnergy(problem, solver.labels());
+    ASSERT_EQ(fresh.hard, now.hard);
+    ASSERT_NEAR(fresh.finite(), now.finite(), 1e-9) << "step " << i;
+    last = now;
+    if (step.converged) break;
+  }
+  EXPECT_EQ(last.hard, 0);
+}
+
+TEST(Print, CubeIsOnePieceStandingOnThePlate) {
+  const PipelineResult r = printRun(test::makeBox(1, 1, 1, 3));
+  ASSERT_TRUE(r.print);
+  ASSERT_EQ(r.print->pieces.size(), 1u) << "a cube prints in one piece on its base";
+  const PrintPiece& p = r.print->pieces[0];
+  EXPECT_EQ(p.caps, 0);  // a closed part needs no cap
+  EXPECT_TRUE(p.solidCheck.ok()) << p.solidCheck.problem;
+  EXPECT_TRUE(p.support.supportFree()) << p.support.supportArea << " area, " << p.support.islands << " islands";
+  EXPECT_NEAR(p.support.baseArea, 1.0, 1e-6);
+  EXPECT_NEAR(p.solidCheck.volume, 1.0, 1e-5);
+}
+
+TEST(Print, SphereSplitsIntoTwoFlatBasedSupportFreePieces) {
+  // No direction holds a whole sphere at 45 degrees; two pieces along opposite
+  // directions do, with a seam along a circle of latitude (Eq. 18 prices
+  // non-horizontal seam edges) that both stand on.
+  const TriMesh sphere = test::makeSphere(16, 32);
+  const PipelineResult r = printRun(sphere);
+  ASSERT_TRUE(r.print);
+  ASSERT_EQ(r.print->pieces.size(), 2u);
+  double volume = 0.0;
+  for (const PrintPiece& p : r.print->pieces) {
+    EXPECT_TRUE(p.solidCheck.ok()) << p.solidCheck.problem;
+    EXPECT_EQ(p.caps, 1);
+    EXPECT_LT(p.capFlatness, 1e-9) << "the seam should follow a circle of latitude";
+    EXPECT_TRUE(p.support.supportFree()) << p.support.supportArea << " area, " << p.support.islands << " islands";
+    EXPECT_GT(p.support.baseArea, 0.1);
+    volume += p.solidCheck.volume;
+  }
+  EXPECT_NEAR(volume, checkSolid(sphere).volume, 1e-4) << "the pieces fill the sphere";
+  // Eq. 17 on every face of every part along its direction.
+  for (int f = 0; f < sphere.numFaces(); ++f) {
+    const Vec3& d = r.deformed.parts[r.deformed.facePart[f]].direction;
+    EXPECT_GE(d.dot(faceNormal(sphere, f)), -std::cos(M_PI / 4) - 1e-9);
+  }
+}
+
+TEST(Print, SupportMeasureFindsOverhangsAndIslands) {
+  // A cone on its base needs nothing; a second one beside it, apex down and
+  // lifted off the plate, starts in mid-air at its apex (an island) though no
+  // face of it overhangs 45 degrees.
+  const TriMesh cone = makeCone(24, 1.0, 2.0);
+  const SupportReport alone = printSupport(cone, Vec3::UnitZ(), settings());
+  EXPECT_TRUE(alone.supportFree());
+  const double disc = 24 * 0.5 * std::sin(2 * M_PI / 24);
+  EXPECT_NEAR(alone.baseArea, disc, 1e-9);
+  TriMesh twoCones = cone;
+  const int offset = twoCones.numVertices();
+  for (const Vec3& v : cone.V) twoCones.V.push_back({v.x() + 3.0, v.y(), 2.5 - v.z()});  // apex at z = 0.5
+  for (const Face& t : cone.F) twoCones.F.push_back({t[0] + offset, t[2] + offset, t[1] + offset});  // mirrored
+  const SupportReport both = printSupport(twoCones, Vec3::UnitZ(), settings());
+  EXPECT_EQ(both.supportFaces, 0);
+  EXPECT_EQ(both.islands, 1) << "the hanging apex";
+  // A box beside a lower one: its bottom hangs above the plate and overhangs wholly.
+  TriMesh boxes = test::makeBox(1, 1, 1, 2);
+  const TriMesh high = test::makeBox(1, 1, 1, 2);
+  const int first = boxes.numVertices();
+  for (const Vec3& v : high.V) boxes.V.push_back(v + Vec3(3.0, 0.0, 0.5));
+  for (const Face& t : high.F) boxes.F.push_back({t[0] + first, t[1] + first, t[2] + first});
+  const SupportReport hanging = printSupport(boxes, Vec3::UnitZ(), settings());
+  EXPECT_NEAR(hanging.supportArea, 1.0, 1e-9);
+  EXPECT_NEAR(hanging.baseArea, 1.0, 1e-9);
+  EXPECT_EQ(hanging.islands, 0) << "a flat bottom is overhang area, not an island";
+}
+
+TEST(Print, CheckRemeasuresTheWrittenPieces) {
+  const TriMesh sphere = test::makeSphere(12, 24);
+  PipelineOptions o;
+  o.process = Process::Print;
+  o.directions = 60;
+  o.restarts = 1;
+  const PreparedMesh prepared = prepareMesh(loadedFromMemory(sphere, "(generated)"));
+  PipelineResult r = runPipeline(prepared, {}, o);
+  runProcessStage(prepared, r);
+  const std::string dir = test::scratchDir("print_check") + "/out";
+  writeOutputDirectory(dir, prepared, r, /*writeInputCopy=*/true);
+  const CheckReport report = checkOutputDirectory(dir + "/input.obj", dir);
+  EXPECT_TRUE(report.ok) << report.toTable();
+  std::set<std::string> names;
+  for (const PartCheck& part : report.parts)
+    for (const CheckItem& item : part.items) names.insert(item.name);
+  EXPECT_TRUE(names.count("support") && names.count("solid"));
+}
+
+TEST(Print, BadOptionsAreRefused) {
+  PrintOptions o;
+  o.overhangAngle = 90.0;
+  EXPECT_THROW(validatePrintOptions(o), InputError);
+  o.overhangAngle = std::nan("");
+  EXPECT_THROW(validatePrintOptions(o), InputError);
+  o.overhangAngle = 45.0;
+  o.baseTolerance = -1.0;
+  EXPECT_THROW(validatePrintOptions(o), InputError);
+}
