@@ -20,6 +20,7 @@
 #include <CGAL/Exact_predicates_exact_constructions_kernel.h>
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/Polygon_mesh_processing/clip.h>
+#include <CGAL/Polygon_mesh_processing/corefinement.h>
 #include <CGAL/Polygon_mesh_processing/self_intersections.h>
 
 #include <tbb/parallel_for.h>
@@ -386,6 +387,53 @@ TriMesh componentNear(const TriMesh& clipped, const Vec3& inside) {
   return piece;
 }
 
+// The region beyond a seam: the convex hull of its loop projected onto the
+// loop's plane, grown by a twentieth of its size, swept along the outward
+// normal by `length`. A closed, outward convex prism.
+TriMesh seamPrism(const TriMesh& part, const std::vector<int>& loop, const Vec3& centre, const Vec3& normal,
+                  double length) {
+  const Vec3 u = normal.unitOrthogonal(), w = normal.cross(u);
+  std::vector<Vec2> p;
+  for (const int v : loop) p.emplace_back(u.dot(part.V[v] - centre), w.dot(part.V[v] - centre));
+  std::sort(p.begin(), p.end(), [](const Vec2& a, const Vec2& b) { return a.x() != b.x() ? a.x() < b.x() : a.y() < b.y(); });
+  const auto cross = [](const Vec2& o, const Vec2& a, const Vec2& b) {
+    return (a - o).x() * (b - o).y() - (a - o).y() * (b - o).x();
+  };
+  std::vector<Vec2> hull(2 * p.size());  // Andrew's monotone chain, counter-clockwise in (u, w)
+  size_t k = 0;
+  for (size_t i = 0; i < p.size(); ++i) {
+    while (k >= 2 && cross(hull[k - 2], hull[k - 1], p[i]) <= 0.0) --k;
+    hull[k++] = p[i];
+  }
+  for (size_t i = p.size() - 1, t = k + 1; i-- > 0;) {
+    while (k >= t && cross(hull[k - 2], hull[k - 1], p[i]) <= 0.0) --k;
+    hull[k++] = p[i];
+  }
+  hull.resize(k > 1 ? k - 1 : 0);
+  TriMesh prism;
+  if (hull.size() < 3) return prism;
+  Vec2 mid = Vec2::Zero();
+  double size = 0.0;
+  for (const Vec2& q : hull) mid += q / static_cast<double>(hull.size());
+  for (const Vec2& q : hull) size = std::max(size, (q - mid).norm());
+  const int n = static_cast<int>(hull.size());
+  for (const Vec2& q : hull) {
+    const Vec2 g = q + 0.05 * size * (q - mid).normalized();
+    prism.V.push_back(centre + g.x() * u + g.y() * w);
+  }
+  for (int i = 0; i < n; ++i) prism.V.push_back(prism.V[i] + length * normal);
+  for (int i = 1; i + 1 < n; ++i) {
+    prism.F.push_back({0, i + 1, i});              // base, facing -normal
+    prism.F.push_back({n, n + i, n + i + 1});      // top, facing +normal
+  }
+  for (int i = 0; i < n; ++i) {
+    const int j = (i + 1) % n;
+    prism.F.push_back({i, j, n + j});
+    prism.F.push_back({i, n + j, n + i});
+  }
+  return prism;
+}
+
 bool clipBy(ExactMesh& m, const Vec3& centre, const Vec3& normal) {
   const ExactKernel::Plane_3 plane(ExactKernel::Point_3(centre.x(), centre.y(), centre.z()),
                                    ExactKernel::Vector_3(normal.x(), normal.y(), normal.z()));
@@ -394,8 +442,8 @@ bool clipBy(ExactMesh& m, const Vec3& centre, const Vec3& normal) {
 
 // Sec 8.5's base planes made exact: the closed input clipped (CGAL, exact
 // constructions) by the best plane of each of the part's seam loops, each
-// keeping the part's side, and of what remains the component the part lies
-// in. Neighbours clip by the same plane from the other side, so their pieces
+// keeping the part's side (`bounded`: only within a prism over the loop,
+// seamPrism), and of what remains the component the part lies in. Neighbours clip by the same plane from the other side, so their pieces
 // meet on it. Where a seam is not flat the piece gains or loses the band
 // between the seam and its plane. A plane is infinite: what it keeps can
 // stay joined to other parts' material, so while the piece's area exceeds
@@ -403,7 +451,7 @@ bool clipBy(ExactMesh& m, const Vec3& centre, const Vec3& normal) {
 // that do not cut the part clip it further. nullopt (and why) when the area
 // still leaves [0.5, 1.5] x (part + caps) or CGAL fails.
 std::optional<TriMesh> clippedPart(const TriMesh& whole, const TriMesh& part,
-                                   const std::vector<std::pair<Vec3, Vec3>>& seams, std::string* why) {
+                                   const std::vector<std::pair<Vec3, Vec3>>& seams, bool bounded, std::string* why) {
   const std::vector<std::vector<int>> loops = boundaryLoops(part);
   if (loops.empty()) return *why = "its boundary loops touch", std::nullopt;
   std::vector<std::pair<Vec3, Vec3>> planes;
@@ -426,9 +474,25 @@ std::optional<TriMesh> clippedPart(const TriMesh& whole, const TriMesh& part,
   }
   const double expected = meshArea(part) + capArea;
   ExactMesh m = toSurfaceMesh<ExactMesh>(whole);
+  const auto box = boundingBox(whole);
+  const double reach = 2.0 * (box[1] - box[0]).norm();
+  // A flat seam's vertices lie on its plane, and cutting exactly through
+  // them leaves CGAL a degenerate, non-manifold result; 1e-4 of the diagonal
+  // beyond it the cut is generic (neighbours overlap by twice that).
+  for (auto& [centre, normal] : planes) centre += 0.5e-4 * reach * normal;
   try {
-    for (const auto& [centre, normal] : planes)
-      if (!clipBy(m, centre, normal)) return *why = "CGAL could not clip by a seam plane", std::nullopt;
+    // bounded: what lies beyond each seam, near it (an infinite plane also
+    // cuts far-away material the part is joined to); else the half-spaces.
+    for (size_t l = 0; bounded && l < loops.size(); ++l) {
+      const TriMesh prism = seamPrism(part, loops[l], planes[l].first, planes[l].second, reach);
+      if (prism.F.empty()) return *why = "a seam loop has no area", std::nullopt;
+      ExactMesh cutter = toSurfaceMesh<ExactMesh>(prism), out;
+      if (!CGAL::Polygon_mesh_processing::corefine_and_compute_difference(m, cutter, out))
+        return *why = "CGAL corefinement found no valid difference at a seam", std::nullopt;
+      m = std::move(out);
+    }
+    for (size_t l = 0; !bounded && l < loops.size(); ++l)
+      if (!clipBy(m, planes[l].first, planes[l].second)) return *why = "CGAL could not clip by a seam plane", std::nullopt;
     size_t next = 0;
     for (;;) {
       TriMesh piece = componentNear(fromSurfaceMesh(m), inside);
@@ -467,28 +531,40 @@ PrintPiece printPiece(const TriMesh& part, const Vec3& direction, const PrintSet
   const int overhanging = printSupport(part, direction, settings).supportFaces;
   PrintPiece chosen;
   std::string why = "the input is not a closed solid free of self-intersections";
-  const std::optional<TriMesh> clipped =
-      whole && !boundaryEdges(part).empty() ? clippedPart(*whole, part, seams, &why) : std::nullopt;
-  if (clipped) {
-    chosen.direction = direction.normalized();
+  bool clipped = false;
+  // Bounded and unbounded clipping; the valid piece needing less support wins.
+  for (const bool bounded : {true, false}) {
+    std::string reason;
+    const std::optional<TriMesh> solid =
+        whole && !boundaryEdges(part).empty() ? clippedPart(*whole, part, seams, bounded, &reason) : std::nullopt;
+    if (!solid) {
+      if (whole && (bounded || !clipped)) why = reason;
+      continue;
+    }
+    PrintPiece piece;
+    piece.direction = direction.normalized();
     std::vector<Vec3> capNormals;
     for (const std::vector<int>& loop : boundaryLoops(part)) {
       const auto plane = loopPlane(part, loop);
       capNormals.push_back(plane.second);
-      ++chosen.caps;
+      ++piece.caps;
       for (const int v : loop)
-        chosen.capFlatness = std::max(chosen.capFlatness, std::abs((part.V[v] - plane.first).dot(plane.second)));
+        piece.capFlatness = std::max(piece.capFlatness, std::abs((part.V[v] - plane.first).dot(plane.second)));
     }
-    placePiece(*clipped, capNormals, settings, chosen);
-    chosen.method = "clipped";
+    placePiece(*solid, capNormals, settings, piece);
+    piece.method = bounded ? "clipped near the seams" : "clipped by the seam planes";
+    if (!piece.solidCheck.ok()) {
+      if (!clipped) why = "the clipped piece is not a valid solid: " + piece.solidCheck.problem;
+      continue;
+    }
+    if (!clipped || lessSupport(piece.support, chosen.support)) chosen = std::move(piece);
+    clipped = true;
   }
-  if (!clipped || !chosen.solidCheck.ok()) {
-    PrintPiece capped = closedPiece(part, direction, settings);
-    capped.method = "capped";
+  if (!clipped) {
+    chosen = closedPiece(part, direction, settings);
+    chosen.method = "capped";
     if (!boundaryEdges(part).empty() && whole)
-      capped.problem = (clipped ? "the clipped piece is not a valid solid" : "not clipped: " + why) +
-                       (capped.problem.empty() ? "" : "; " + capped.problem);
-    if (!clipped || capped.solidCheck.ok()) chosen = std::move(capped);
+      chosen.problem = "not clipped: " + why + (chosen.problem.empty() ? "" : "; " + chosen.problem);
   }
   chosen.overhangFaces = overhanging;
   return chosen;

@@ -100,7 +100,8 @@ struct PrintPiece {
   SolidReport solidCheck;   ///< of `solid`
   SupportReport support;    ///< of `solid` along +z
   Vec3 direction = Vec3::UnitZ();  ///< its label's direction (input frame)
-  std::string method = "capped";  ///< "clipped" (the input cut by its seams' planes) or "capped" (loops closed)
+  std::string method = "capped";  ///< "clipped near the seams" / "clipped by the seam planes" (the input cut
+                                  ///< by its seams' planes) or "capped" (its loops closed)
   std::string standsOn = "direction";  ///< how it is placed: "direction" (its label's d up), "cap" (on one of
                                        ///< its caps) or "flat region" (on a flat region of its own surface)
   int overhangFaces = 0;    ///< faces of the part surface that break Eq. 17 along `direction` (merged small parts)

@@ -241,6 +241,25 @@ TEST(Cli, PrintProcessOnARealMeshTellsTheTruth) {
         EXPECT_TRUE(item["ok"].get<bool>()) << part["id"] << " " << item["name"] << ": " << item["detail"];
 }
 
+TEST(Cli, PrintProcessPassesTheCheckOnRockerArm) {
+  // A closed scan whose seams the clipping closes well: every piece a valid
+  // solid, the run exits 0 and `parting check` passes.
+  const auto mesh = test::sharedMesh("rocker-arm.ply");
+  if (!mesh) GTEST_SKIP() << "../shared/meshes/rocker-arm.ply not present";
+  const std::string dir = test::scratchDir("cli_print_rocker");
+  std::string output;
+  ASSERT_EQ(test::runCommand(exe() + " segment '" + *mesh + "' -o '" + dir +
+                                 "/out' --process print --directions 200 --restarts 2", &output),
+            0)
+      << output;
+  EXPECT_NE(output.find("check passed"), std::string::npos) << output;
+  std::ifstream in(dir + "/out/result.json");
+  const nlohmann::json result = nlohmann::json::parse(in);
+  EXPECT_TRUE(result["print"]["solids_ok"].get<bool>());
+  for (const auto& part : result["parts"])
+    EXPECT_NE(part["print"]["method"].get<std::string>().find("clipped"), std::string::npos) << part["print"];
+}
+
 TEST(Cli, RequireRemovableFindsAMoldThatComesApart) {
   const auto mesh = test::sharedMesh("bimba.ply");
   if (!mesh) GTEST_SKIP() << "../shared/meshes/bimba.ply not present";

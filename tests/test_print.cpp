@@ -166,11 +166,15 @@ TEST(Print, SphereSplitsIntoTwoFlatBasedSupportFreePieces) {
     EXPECT_TRUE(p.solidCheck.ok()) << p.solidCheck.problem;
     EXPECT_EQ(p.caps, 1);
     EXPECT_LT(p.capFlatness, 1e-9) << "the seam should follow a circle of latitude";
+    EXPECT_NE(p.method.find("clipped"), std::string::npos) << "a closed input is clipped at the seams: " << p.problem;
     EXPECT_TRUE(p.support.supportFree()) << p.support.supportArea << " area, " << p.support.islands << " islands";
     EXPECT_GT(p.support.baseArea, 0.1);
     volume += p.solidCheck.volume;
   }
-  EXPECT_NEAR(volume, checkSolid(sphere).volume, 1e-4) << "the pieces fill the sphere";
+  // The pieces fill the sphere, overlapping only where each is cut 1e-4 of
+  // the diagonal beyond the seam: 2 x 1e-4 x diagonal x the equator disc.
+  const double overlap = 2.0 * 1e-4 * 2.0 * std::sqrt(3.0) * M_PI;
+  EXPECT_NEAR(volume, checkSolid(sphere).volume + overlap, 0.1 * overlap);
   // Eq. 17 on every face of every part along its direction.
   for (int f = 0; f < sphere.numFaces(); ++f) {
     const Vec3& d = r.deformed.parts[r.deformed.facePart[f]].direction;
