@@ -1,5 +1,7 @@
 #include "core/build_volume.h"
 
+#include "core/polygon_triangulation.h"
+
 #include "core/errors.h"
 #include "core/projection.h"
 
@@ -52,25 +54,6 @@ std::vector<Vec2> prefilterHull(const std::vector<Vec2>& pts) {
     if (!inside) kept.push_back(p);
   }
   return kept;
-}
-
-// Andrew's monotone chain: counter-clockwise hull without collinear points.
-std::vector<Vec2> convexHull(std::vector<Vec2> pts) {
-  std::sort(pts.begin(), pts.end(), [](const Vec2& a, const Vec2& b) { return a.x() != b.x() ? a.x() < b.x() : a.y() < b.y(); });
-  pts.erase(std::unique(pts.begin(), pts.end()), pts.end());
-  if (pts.size() < 3) return pts;
-  std::vector<Vec2> hull(2 * pts.size());
-  size_t k = 0;
-  for (size_t i = 0; i < pts.size(); ++i) {
-    while (k >= 2 && cross2(hull[k - 2], hull[k - 1], pts[i]) <= 0.0) --k;
-    hull[k++] = pts[i];
-  }
-  for (size_t i = pts.size() - 1, lower = k + 1; i-- > 0;) {
-    while (k >= lower && cross2(hull[k - 2], hull[k - 1], pts[i]) <= 0.0) --k;
-    hull[k++] = pts[i];
-  }
-  hull.resize(k - 1);
-  return hull;
 }
 
 Vec2 unitAt(double theta) { return {std::cos(theta), std::sin(theta)}; }

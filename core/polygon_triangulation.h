@@ -1,7 +1,8 @@
-// Triangulating planar polygons with holes: CGAL's constrained Delaunay
-// triangulation (in place of Shewchuk's Triangle, which the paper uses in
-// Sec 6.4). Used by the remeshing step (core/height_field_remesh.h) and for
-// the flat faces of the solids (core/height_field_solid.h).
+// Planar polygons: triangulating them with holes through CGAL's constrained
+// Delaunay triangulation (in place of Shewchuk's Triangle, which the paper
+// uses in Sec 6.4), for the remeshing step (core/height_field_remesh.h), the
+// flat faces of the solids (core/height_field_solid.h) and the caps of print
+// pieces (core/print.h); and convex hulls (build volume, print seams).
 #pragma once
 
 #include "core/mesh.h"
@@ -18,5 +19,9 @@ namespace parting {
 /// repeated in projection). Throws (CGAL) when constraints intersect.
 std::vector<Face> triangulateCycles(const std::vector<std::vector<int>>& cycles, const std::vector<Vec2>& points,
                                     size_t distinctVertices, const std::vector<int>& interior = {});
+
+/// The convex hull, counter-clockwise, without collinear or repeated points
+/// (fewer than 3 points: the distinct input points).
+std::vector<Vec2> convexHull(std::vector<Vec2> points);
 
 }  // namespace parting

@@ -395,21 +395,7 @@ TriMesh seamPrism(const TriMesh& part, const std::vector<int>& loop, const Vec3&
   const Vec3 u = normal.unitOrthogonal(), w = normal.cross(u);
   std::vector<Vec2> p;
   for (const int v : loop) p.emplace_back(u.dot(part.V[v] - centre), w.dot(part.V[v] - centre));
-  std::sort(p.begin(), p.end(), [](const Vec2& a, const Vec2& b) { return a.x() != b.x() ? a.x() < b.x() : a.y() < b.y(); });
-  const auto cross = [](const Vec2& o, const Vec2& a, const Vec2& b) {
-    return (a - o).x() * (b - o).y() - (a - o).y() * (b - o).x();
-  };
-  std::vector<Vec2> hull(2 * p.size());  // Andrew's monotone chain, counter-clockwise in (u, w)
-  size_t k = 0;
-  for (size_t i = 0; i < p.size(); ++i) {
-    while (k >= 2 && cross(hull[k - 2], hull[k - 1], p[i]) <= 0.0) --k;
-    hull[k++] = p[i];
-  }
-  for (size_t i = p.size() - 1, t = k + 1; i-- > 0;) {
-    while (k >= t && cross(hull[k - 2], hull[k - 1], p[i]) <= 0.0) --k;
-    hull[k++] = p[i];
-  }
-  hull.resize(k > 1 ? k - 1 : 0);
+  const std::vector<Vec2> hull = convexHull(std::move(p));
   TriMesh prism;
   if (hull.size() < 3) return prism;
   Vec2 mid = Vec2::Zero();
@@ -525,49 +511,52 @@ std::optional<TriMesh> clippedPart(const TriMesh& whole, const TriMesh& part,
   return std::nullopt;
 }
 
-// Clipped if the input is a valid solid and that works, else capped.
+// The part clipped from `whole` (clippedPart), placed and checked; nullopt
+// (and why) when clipping fails or gives no valid solid.
+std::optional<PrintPiece> clippedPiece(const TriMesh& whole, const TriMesh& part, const Vec3& direction,
+                                       const PrintSettings& settings, const std::vector<std::pair<Vec3, Vec3>>& seams,
+                                       bool bounded, std::string* why) {
+  const std::optional<TriMesh> solid = clippedPart(whole, part, seams, bounded, why);
+  if (!solid) return std::nullopt;
+  PrintPiece piece;
+  piece.direction = direction.normalized();
+  piece.method = bounded ? "clipped near the seams" : "clipped by the seam planes";
+  std::vector<Vec3> capNormals;
+  for (const std::vector<int>& loop : boundaryLoops(part)) {
+    const auto [centre, normal] = loopPlane(part, loop);
+    capNormals.push_back(normal);
+    ++piece.caps;
+    for (const int v : loop) piece.capFlatness = std::max(piece.capFlatness, std::abs((part.V[v] - centre).dot(normal)));
+  }
+  placePiece(*solid, capNormals, settings, piece);
+  if (!piece.solidCheck.ok()) return *why = "the clipped piece is not a valid solid: " + piece.solidCheck.problem, std::nullopt;
+  return piece;
+}
+
+// Clipped (near the seams or by whole planes, the valid one needing less
+// support) when `whole` is given and that works, else capped.
 PrintPiece printPiece(const TriMesh& part, const Vec3& direction, const PrintSettings& settings,
                       const TriMesh* whole, const std::vector<std::pair<Vec3, Vec3>>& seams) {
-  const int overhanging = printSupport(part, direction, settings).supportFaces;
-  PrintPiece chosen;
+  const bool open = !boundaryEdges(part).empty();
   std::string why = "the input is not a closed solid free of self-intersections";
-  bool clipped = false;
-  // Bounded and unbounded clipping; the valid piece needing less support wins.
+  std::optional<PrintPiece> chosen;
   for (const bool bounded : {true, false}) {
+    if (!whole || !open) break;
     std::string reason;
-    const std::optional<TriMesh> solid =
-        whole && !boundaryEdges(part).empty() ? clippedPart(*whole, part, seams, bounded, &reason) : std::nullopt;
-    if (!solid) {
-      if (whole && (bounded || !clipped)) why = reason;
+    std::optional<PrintPiece> piece = clippedPiece(*whole, part, direction, settings, seams, bounded, &reason);
+    if (!piece) {
+      if (bounded) why = reason;  // the first attempt's reason, the more telling one
       continue;
     }
-    PrintPiece piece;
-    piece.direction = direction.normalized();
-    std::vector<Vec3> capNormals;
-    for (const std::vector<int>& loop : boundaryLoops(part)) {
-      const auto plane = loopPlane(part, loop);
-      capNormals.push_back(plane.second);
-      ++piece.caps;
-      for (const int v : loop)
-        piece.capFlatness = std::max(piece.capFlatness, std::abs((part.V[v] - plane.first).dot(plane.second)));
-    }
-    placePiece(*solid, capNormals, settings, piece);
-    piece.method = bounded ? "clipped near the seams" : "clipped by the seam planes";
-    if (!piece.solidCheck.ok()) {
-      if (!clipped) why = "the clipped piece is not a valid solid: " + piece.solidCheck.problem;
-      continue;
-    }
-    if (!clipped || lessSupport(piece.support, chosen.support)) chosen = std::move(piece);
-    clipped = true;
+    if (!chosen || lessSupport(piece->support, chosen->support)) chosen = std::move(piece);
   }
-  if (!clipped) {
+  if (!chosen) {
     chosen = closedPiece(part, direction, settings);
-    chosen.method = "capped";
-    if (!boundaryEdges(part).empty() && whole)
-      chosen.problem = "not clipped: " + why + (chosen.problem.empty() ? "" : "; " + chosen.problem);
+    chosen->method = "capped";
+    if (open) chosen->problem = "not clipped: " + why + (chosen->problem.empty() ? "" : "; " + chosen->problem);
   }
-  chosen.overhangFaces = overhanging;
-  return chosen;
+  chosen->overhangFaces = printSupport(part, direction, settings).supportFaces;
+  return std::move(*chosen);
 }
 
 }  // namespace

@@ -53,6 +53,19 @@ TriMesh makeCone(int segments, double radius, double height) {
   return m;
 }
 
+// Eq. 5 with Eq. 18 on the given sets, without the shell constraint.
+SegmentationProblem planarProblem(const TriMesh& m, const MeshTopology& topology,
+                                  const std::vector<CandidateSet>& sets, double lambda) {
+  SegmentationProblem problem;
+  problem.mesh = &m;
+  problem.topology = &topology;
+  problem.sets = &sets;
+  problem.lambda = lambda;
+  problem.shell = false;
+  problem.seamCost = SeamCost::Planar;
+  return problem;
+}
+
 }  // namespace
 
 TEST(Print, SetsKeepEq17AndThePlate) {
@@ -92,13 +105,7 @@ TEST(Print, PlanarSeamCostIsEq18ScaledByLength) {
   sets[0].direction = Vec3::UnitZ();
   sets[1].direction = Vec3::UnitX();
   for (CandidateSet& s : sets) s.faces = {0, 1}, s.flags = {0, 0};
-  SegmentationProblem problem;
-  problem.mesh = &m;
-  problem.topology = &topology;
-  problem.sets = &sets;
-  problem.lambda = 0.0;
-  problem.shell = false;
-  problem.seamCost = SeamCost::Planar;
+  SegmentationProblem problem = planarProblem(m, topology, sets, 0.0);
   // |e| = 2, d_0.u = 0, d_1.u = 1: 2 (0.1 + 0 + 1).
   EXPECT_NEAR(evaluateEnergy(problem, {0, 1}).seam, 2.0 * (kPlanarSeamBias + 1.0), 1e-12);
   problem.seamCost = SeamCost::Length;
@@ -118,13 +125,7 @@ TEST(Print, SolverLowersEq18EnergyAndTracksItExactly) {
     dirs.push_back({std::sin(t) * std::cos(p), std::sin(t) * std::sin(p), std::cos(t)});
   }
   const std::vector<CandidateSet> sets = printCandidateSets(sphere, normals, areas, dirs, 45.0, 1e-9);
-  SegmentationProblem problem;
-  problem.mesh = &sphere;
-  problem.topology = &topology;
-  problem.sets = &sets;
-  problem.lambda = 0.05;
-  problem.shell = false;
-  problem.seamCost = SeamCost::Planar;
+  const SegmentationProblem problem = planarProblem(sphere, topology, sets, 0.05);
   AlphaExpansionSolver solver(problem);
   solver.initializeRandom(7);
   Energy last = solver.energy();
