@@ -343,7 +343,7 @@ void OptimizationWorker::loop() {
       s.deformed = std::make_shared<const DeformedResult>(
           deformAndRemesh(*s.mesh, *s.sets, labels, s.constraints, s.options, progress));
     });
-    s.deformedDisplay = std::make_shared<const DeformedDisplay>(makeDeformedDisplay(*s.deformed));
+    s.deformedDisplay = std::make_shared<const DeformedDisplay>(makeDeformedDisplay(*s.deformed, minFacing(s.options)));
     s.needDeform = false;
     s.stage = s.converged ? "converged" : "idle";
     s.log(LogEntry::Level::Info, "deformed: " + std::to_string(s.deformed->violatingBefore) + " -> " +

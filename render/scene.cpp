@@ -13,7 +13,8 @@ uint64_t newVersion() {
 
 std::vector<uint32_t> packFaceData(const MeshTopology& topo, const std::vector<int>& facePart,
                                    const std::vector<ScenePart>& parts, const std::vector<Vec3>& normals,
-                                   const std::vector<uint8_t>& noSeam, const std::vector<uint8_t>& noDeform) {
+                                   const std::vector<uint8_t>& noSeam, const std::vector<uint8_t>& noDeform,
+                                   double minFacing) {
   const size_t n = topo.faceNeighbors.size();
   std::vector<uint32_t> data(n, kNoPart);
   for (size_t f = 0; f < n; ++f) {
@@ -23,9 +24,9 @@ std::vector<uint32_t> packFaceData(const MeshTopology& topo, const std::vector<i
       const int g = topo.faceNeighbors[f][k];
       if (g >= 0 && p >= 0 && facePart[g] != p) word |= kFaceSeam0 << k;
     }
-    // (C1): d^T n_t >= 0 for every face of the part (Sec 3).
+    // (C1): d^T n_t >= 0 for every face of the part (Sec 3); Eq. 17 for printing.
     if (p >= 0 && p < static_cast<int>(parts.size()) && f < normals.size() &&
-        parts[p].direction.dot(normals[f]) < 0.0) {
+        parts[p].direction.dot(normals[f]) < minFacing) {
       word |= kFaceViolating;
     }
     if (f < noSeam.size() && noSeam[f]) word |= kFaceNoSeam;

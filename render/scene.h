@@ -84,11 +84,14 @@ struct Scene {
 uint64_t newVersion();
 
 /// Packs per-face words: part index, seam bits (edges whose neighbour has
-/// another part; boundary edges are not seams), violation bits (d.n < 0 for
-/// the part's direction, `normals` per face) and painted masks (may be empty).
+/// another part; boundary edges are not seams), violation bits (d.n <
+/// `minFacing` for the part's direction, `normals` per face: 0 for (C1),
+/// -cos(overhang angle) for the print process's Eq. 17) and painted masks
+/// (may be empty).
 std::vector<uint32_t> packFaceData(const MeshTopology& topo, const std::vector<int>& facePart,
                                    const std::vector<ScenePart>& parts, const std::vector<Vec3>& normals,
-                                   const std::vector<uint8_t>& noSeam, const std::vector<uint8_t>& noDeform);
+                                   const std::vector<uint8_t>& noSeam, const std::vector<uint8_t>& noDeform,
+                                   double minFacing = 0.0);
 
 /// Distinct colours for part i (a fixed palette, then golden-ratio hues).
 Eigen::Vector3f partColor(int i);

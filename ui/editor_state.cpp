@@ -147,7 +147,8 @@ void SceneSync::update(const EditorState& state, Scene& scene) {
     const std::vector<int>& facePart = parts ? parts->facePart : none;
     scene.parts = makeSceneParts(mesh.loaded.mesh, facePart, parts ? parts->directions : std::vector<Vec3>{});
     scene.original.faceData = packFaceData(mesh.topology, facePart, scene.parts, mesh.normals,
-                                           state.constraints.noSeam, state.constraints.noDeform);
+                                           state.constraints.noSeam, state.constraints.noDeform,
+                                           minFacing(state.options));
     for (int f : state.framedFaces) {
       if (f >= 0 && f < static_cast<int>(scene.original.faceData.size())) scene.original.faceData[f] |= kFaceHighlight;
     }
@@ -162,7 +163,7 @@ void SceneSync::update(const EditorState& state, Scene& scene) {
       scene.deformed.mesh = &deformed->deformed;
       scene.deformed.geometryVersion = newVersion();
       // The worker prepares the drawable form; computing it here is the fallback.
-      const DeformedDisplay display = snap->deformedDisplay ? *snap->deformedDisplay : makeDeformedDisplay(*deformed);
+      const DeformedDisplay display = snap->deformedDisplay ? *snap->deformedDisplay : makeDeformedDisplay(*deformed, minFacing(state.options));
       scene.deformedParts = display.parts;
       scene.deformed.faceData = display.faceData;
       scene.deformed.faceDataVersion = newVersion();

@@ -5,13 +5,21 @@
 
 namespace parting {
 
-DeformedDisplay makeDeformedDisplay(const DeformedResult& deformed) {
+double minFacing(const PipelineOptions& options) {
+  if (options.process != Process::Print) return 0.0;
+  PrintSettings s;
+  s.overhangAngle = options.print.overhangAngle;
+  return -s.cosLimit();
+}
+
+DeformedDisplay makeDeformedDisplay(const DeformedResult& deformed, double minFacing) {
   DeformedDisplay display;
   std::vector<Vec3> directions;
   for (const Part& p : deformed.parts) directions.push_back(p.direction);
   display.parts = makeSceneParts(deformed.deformed, deformed.deformedFacePart, directions);
   const MeshTopology topo = buildTopology(deformed.deformed);
-  display.faceData = packFaceData(topo, deformed.deformedFacePart, display.parts, faceNormals(deformed.deformed), {}, {});
+  display.faceData = packFaceData(topo, deformed.deformedFacePart, display.parts, faceNormals(deformed.deformed), {}, {},
+                                  minFacing);
   return display;
 }
 

@@ -30,7 +30,11 @@ struct DeformedDisplay {
   std::vector<uint32_t> faceData;     ///< packed FaceBits per face of the deformed mesh
 };
 
-DeformedDisplay makeDeformedDisplay(const DeformedResult& deformed);
+DeformedDisplay makeDeformedDisplay(const DeformedResult& deformed, double minFacing = 0.0);
+
+/// The d.n below which a face is shown as violating: 0 for (C1), or
+/// -cos(overhang angle) for --process print (Eq. 17).
+double minFacing(const PipelineOptions& options);
 
 /// Parts = edge-connected components of equal labels (core/parts.h's rule),
 /// ordered by decreasing face count. `labelDirections[l]` is label l's direction.
