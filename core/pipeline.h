@@ -14,7 +14,7 @@
 #include "core/mill.h"
 #include "core/mold.h"
 #include "core/parts.h"
-#include "core/print.h"
+#include "core/print_piece.h"
 #include "core/process.h"
 #include "core/progress.h"
 

@@ -7,8 +7,7 @@
 //   - Seams are priced by Eq. 18 (SeamCost::Planar in core/alpha_expansion.h),
 //     which favours seams in planes normal to both sides' directions: flat
 //     bases.
-//   - Each part is closed by triangulating its boundary loops ("we triangulate
-//     the base planes"), then printed along whichever of its direction, its
+//   - Each part becomes a closed piece (core/print_piece.h), printed along whichever of its direction, its
 //     caps' normals and its large flat regions' normals needs the least
 //     support, and among those rests on the plate with the most area
 //     (a cube stands on a face, not on the corner that Eq. 17 also allows);
@@ -18,12 +17,10 @@
 #pragma once
 
 #include "core/face_sets.h"
-#include "core/fabrication_frame.h"
 #include "core/mesh.h"
 #include "core/mesh_topology.h"
 #include "core/parts.h"
 #include "core/progress.h"
-#include "core/solid_check.h"
 
 #include <optional>
 #include <string>
@@ -93,40 +90,5 @@ struct SupportReport {
 };
 /// The solid's support needs with `up` as the build direction (need not be unit).
 SupportReport printSupport(const TriMesh& solid, const Vec3& up, const PrintSettings& settings);
-
-struct PrintPiece {
-  FabricationFrame frame;   ///< print frame: z = the build direction, origin so the part rests on z = 0
-  TriMesh solid;            ///< the closed part in the PRINT frame, rounded to float as STL stores it
-  SolidReport solidCheck;   ///< of `solid`
-  SupportReport support;    ///< of `solid` along +z
-  Vec3 direction = Vec3::UnitZ();  ///< its label's direction (input frame)
-  std::string method = "capped";  ///< "clipped near the seams" / "clipped by the seam planes" (the input cut
-                                  ///< by its seams' planes) or "capped" (its loops closed)
-  std::string standsOn = "direction";  ///< how it is placed: "direction" (its label's d up), "cap" (on one of
-                                       ///< its caps) or "flat region" (on a flat region of its own surface)
-  int overhangFaces = 0;    ///< faces of the part surface that break Eq. 17 along `direction` (merged small parts)
-  int caps = 0;             ///< boundary loops closed
-  int earsRemoved = 0;      ///< part faces with two boundary edges left out with their cap (see print.cpp)
-  double capArea = 0.0;     ///< area of the caps
-  double capFlatness = 0.0; ///< largest distance of a cap's loop from its plane, model units (0 = planar)
-  std::string problem;      ///< why a cap could not be made well (a fan was used), empty when fine
-};
-
-struct PrintResult {
-  PrintSettings settings;
-  std::vector<PrintPiece> pieces;  ///< one per part, in part order
-  double supportArea() const;
-  bool supportFree() const;        ///< every piece prints without support
-  bool allSolid() const;           ///< every piece passed the solid check
-};
-
-/// Closes and orients every part (input coordinates; parts[i] goes along
-/// directions[i]); pieces in part order. `whole` is the input the parts
-/// partition: when it is a closed solid free of self-intersections, a piece is
-/// the input clipped by its seams' planes (exactly flat bases, neighbours
-/// meeting on them), else, or where that fails, the part closed by caps on
-/// its loops. Cancellable through `progress`.
-PrintResult printParts(const std::vector<TriMesh>& parts, const std::vector<Vec3>& directions,
-                       const PrintSettings& settings, const TriMesh& whole, const Progress& progress = {});
 
 }  // namespace parting

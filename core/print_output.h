@@ -8,7 +8,7 @@
 // the settings and totals.
 #pragma once
 
-#include "core/print.h"
+#include "core/print_piece.h"
 
 #include <nlohmann/json.hpp>
 

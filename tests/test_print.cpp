@@ -4,7 +4,7 @@
 #include "core/alpha_expansion.h"
 #include "core/mesh_io.h"
 #include "core/pipeline.h"
-#include "core/print.h"
+#include "core/print_piece.h"
 #include "core/print_check.h"
 #include "core/solid_check.h"
 #include "tests/support.h"
