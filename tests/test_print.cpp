@@ -25,14 +25,21 @@ PrintSettings settings(double angle = 45.0, double tolerance = 1e-6) {
   return s;
 }
 
-PipelineResult printRun(const TriMesh& mesh, PipelineOptions o = {}) {
+// The whole print run on a generated mesh: its prepared mesh and result.
+struct PrintRun {
+  PreparedMesh prepared;
+  PipelineResult result;
+};
+
+PrintRun printRun(const TriMesh& mesh, int directions = 100, int restarts = 2) {
+  PipelineOptions o;
   o.process = Process::Print;
-  o.directions = 100;
-  o.restarts = 2;
-  const PreparedMesh prepared = prepareMesh(loadedFromMemory(mesh, "(generated)"));
-  PipelineResult r = runPipeline(prepared, {}, o);
-  runProcessStage(prepared, r);
-  return r;
+  o.directions = directions;
+  o.restarts = restarts;
+  PrintRun run{prepareMesh(loadedFromMemory(mesh, "(generated)")), {}};
+  run.result = runPipeline(run.prepared, {}, o);
+  runProcessStage(run.prepared, run.result);
+  return run;
 }
 
 // A cone standing on its base disc, apex up, half-angle given: its sides lean
@@ -143,7 +150,7 @@ TEST(Print, SolverLowersEq18EnergyAndTracksItExactly) {
 }
 
 TEST(Print, CubeIsOnePieceStandingOnThePlate) {
-  const PipelineResult r = printRun(test::makeBox(1, 1, 1, 3));
+  const PipelineResult r = printRun(test::makeBox(1, 1, 1, 3)).result;
   ASSERT_TRUE(r.print);
   ASSERT_EQ(r.print->pieces.size(), 1u) << "a cube prints in one piece on its base";
   const PrintPiece& p = r.print->pieces[0];
@@ -159,7 +166,7 @@ TEST(Print, SphereSplitsIntoTwoFlatBasedSupportFreePieces) {
   // directions do, with a seam along a circle of latitude (Eq. 18 prices
   // non-horizontal seam edges) that both stand on.
   const TriMesh sphere = test::makeSphere(16, 32);
-  const PipelineResult r = printRun(sphere);
+  const PipelineResult r = printRun(sphere).result;
   ASSERT_TRUE(r.print);
   ASSERT_EQ(r.print->pieces.size(), 2u);
   double volume = 0.0;
@@ -212,16 +219,9 @@ TEST(Print, SupportMeasureFindsOverhangsAndIslands) {
 }
 
 TEST(Print, CheckRemeasuresTheWrittenPieces) {
-  const TriMesh sphere = test::makeSphere(12, 24);
-  PipelineOptions o;
-  o.process = Process::Print;
-  o.directions = 60;
-  o.restarts = 1;
-  const PreparedMesh prepared = prepareMesh(loadedFromMemory(sphere, "(generated)"));
-  PipelineResult r = runPipeline(prepared, {}, o);
-  runProcessStage(prepared, r);
+  const PrintRun run = printRun(test::makeSphere(12, 24), 60, 1);
   const std::string dir = test::scratchDir("print_check") + "/out";
-  writeOutputDirectory(dir, prepared, r, /*writeInputCopy=*/true);
+  writeOutputDirectory(dir, run.prepared, run.result, /*writeInputCopy=*/true);
   const CheckReport report = checkOutputDirectory(dir + "/input.obj", dir);
   EXPECT_TRUE(report.ok) << report.toTable();
   std::set<std::string> names;
