@@ -388,6 +388,37 @@ bool clipBy(ExactMesh& m, const Vec3& centre, const Vec3& normal) {
   return CGAL::Polygon_mesh_processing::clip(m, plane, CGAL::parameters::clip_volume(true));
 }
 
+// A part's seam loops and what clipping and placing need of them, computed
+// once per part (printParts) for both clipping variants.
+struct PartSeams {
+  std::vector<std::vector<int>> loops;         // boundaryLoops(part)
+  std::vector<std::pair<Vec3, Vec3>> planes;   // per loop: centre and outward unit normal (loopPlane)
+  double capArea = 0.0;                        // area of the loops' projections onto their planes
+  double flatness = 0.0;                       // largest distance of a loop vertex from its plane
+  Vec3 inside = Vec3::Zero();                  // centroid of the part face deepest inside all planes
+};
+
+PartSeams partSeams(const TriMesh& part) {
+  PartSeams s;
+  s.loops = boundaryLoops(part);
+  for (const std::vector<int>& loop : s.loops) {
+    const auto [centre, normal] = loopPlane(part, loop);
+    s.planes.emplace_back(centre, normal);
+    Vec3 newell = Vec3::Zero();
+    for (size_t i = 0; i < loop.size(); ++i) newell += part.V[loop[i]].cross(part.V[loop[(i + 1) % loop.size()]]);
+    s.capArea += 0.5 * newell.norm();
+    for (const int v : loop) s.flatness = std::max(s.flatness, std::abs((part.V[v] - centre).dot(normal)));
+  }
+  double depth = -std::numeric_limits<double>::infinity();
+  for (const Face& t : part.F) {
+    const Vec3 c = (part.V[t[0]] + part.V[t[1]] + part.V[t[2]]) / 3.0;
+    double d = std::numeric_limits<double>::infinity();
+    for (const auto& [centre, normal] : s.planes) d = std::min(d, -(c - centre).dot(normal));
+    if (d > depth) depth = d, s.inside = c;
+  }
+  return s;
+}
+
 // Sec 8.5's base planes made exact: the closed input clipped (CGAL, exact
 // constructions) by the best plane of each of the part's seam loops, each
 // keeping the part's side (`bounded`: only within a prism over the loop,
@@ -398,29 +429,14 @@ bool clipBy(ExactMesh& m, const Vec3& centre, const Vec3& normal) {
 // 1.5 x (part + caps), the planes of other seams (`seams`: centre, normal)
 // that do not cut the part clip it further. nullopt (and why) when the area
 // still leaves [0.5, 1.5] x (part + caps) or CGAL fails.
-std::optional<TriMesh> clippedPart(const TriMesh& whole, const TriMesh& part,
+std::optional<TriMesh> clippedPart(const TriMesh& whole, const TriMesh& part, const PartSeams& own,
                                    const std::vector<std::pair<Vec3, Vec3>>& seams, bool bounded, std::string* why) {
-  const std::vector<std::vector<int>> loops = boundaryLoops(part);
+  const std::vector<std::vector<int>>& loops = own.loops;
   if (loops.empty()) return *why = "its boundary loops touch", std::nullopt;
-  std::vector<std::pair<Vec3, Vec3>> planes;
-  double capArea = 0.0;
-  for (const std::vector<int>& loop : loops) {
-    planes.push_back(loopPlane(part, loop));
-    if (!(planes.back().second.norm() > 0.0)) return *why = "a seam loop has no plane", std::nullopt;
-    Vec3 newell = Vec3::Zero();
-    for (size_t i = 0; i < loop.size(); ++i) newell += part.V[loop[i]].cross(part.V[loop[(i + 1) % loop.size()]]);
-    capArea += 0.5 * newell.norm();
-  }
-  // The part's face deepest inside all its planes picks the component.
-  Vec3 inside = Vec3::Zero();
-  double depth = -std::numeric_limits<double>::infinity();
-  for (const Face& t : part.F) {
-    const Vec3 c = (part.V[t[0]] + part.V[t[1]] + part.V[t[2]]) / 3.0;
-    double d = std::numeric_limits<double>::infinity();
-    for (const auto& [centre, normal] : planes) d = std::min(d, -(c - centre).dot(normal));
-    if (d > depth) depth = d, inside = c;
-  }
-  const double expected = meshArea(part) + capArea;
+  std::vector<std::pair<Vec3, Vec3>> planes = own.planes;
+  for (const auto& plane : planes)
+    if (!(plane.second.norm() > 0.0)) return *why = "a seam loop has no plane", std::nullopt;
+  const double expected = meshArea(part) + own.capArea;
   ExactMesh m = toSurfaceMesh<ExactMesh>(whole);
   const auto box = boundingBox(whole);
   const double reach = 2.0 * (box[1] - box[0]).norm();
@@ -443,7 +459,7 @@ std::optional<TriMesh> clippedPart(const TriMesh& whole, const TriMesh& part,
       if (!clipBy(m, planes[l].first, planes[l].second)) return *why = "CGAL could not clip by a seam plane", std::nullopt;
     size_t next = 0;
     for (;;) {
-      TriMesh piece = componentNear(fromSurfaceMesh(m), inside);
+      TriMesh piece = componentNear(fromSurfaceMesh(m), own.inside);  // the part's deepest face picks it
       const double area = meshArea(piece);
       if (area < 0.5 * expected) break;
       if (area <= 1.5 * expected) return piece;
@@ -475,21 +491,19 @@ std::optional<TriMesh> clippedPart(const TriMesh& whole, const TriMesh& part,
 
 // The part clipped from `whole` (clippedPart), placed and checked; nullopt
 // (and why) when clipping fails or gives no valid solid.
-std::optional<PrintPiece> clippedPiece(const TriMesh& whole, const TriMesh& part, const Vec3& direction,
-                                       const PrintSettings& settings, const std::vector<std::pair<Vec3, Vec3>>& seams,
-                                       bool bounded, std::string* why) {
-  const std::optional<TriMesh> solid = clippedPart(whole, part, seams, bounded, why);
+std::optional<PrintPiece> clippedPiece(const TriMesh& whole, const TriMesh& part, const PartSeams& own,
+                                       const Vec3& direction, const PrintSettings& settings,
+                                       const std::vector<std::pair<Vec3, Vec3>>& seams, bool bounded,
+                                       std::string* why) {
+  const std::optional<TriMesh> solid = clippedPart(whole, part, own, seams, bounded, why);
   if (!solid) return std::nullopt;
   PrintPiece piece;
   piece.direction = direction.normalized();
   piece.method = bounded ? "clipped near the seams" : "clipped by the seam planes";
+  piece.caps = static_cast<int>(own.loops.size());
+  piece.capFlatness = own.flatness;
   std::vector<Vec3> capNormals;
-  for (const std::vector<int>& loop : boundaryLoops(part)) {
-    const auto [centre, normal] = loopPlane(part, loop);
-    capNormals.push_back(normal);
-    ++piece.caps;
-    for (const int v : loop) piece.capFlatness = std::max(piece.capFlatness, std::abs((part.V[v] - centre).dot(normal)));
-  }
+  for (const auto& plane : own.planes) capNormals.push_back(plane.second);
   placePiece(*solid, capNormals, settings, piece);
   if (!piece.solidCheck.ok()) return *why = "the clipped piece is not a valid solid: " + piece.solidCheck.problem, std::nullopt;
   return piece;
@@ -497,7 +511,7 @@ std::optional<PrintPiece> clippedPiece(const TriMesh& whole, const TriMesh& part
 
 // Clipped (near the seams or by whole planes, the valid one needing less
 // support) when `whole` is given and that works, else capped.
-PrintPiece printPiece(const TriMesh& part, const Vec3& direction, const PrintSettings& settings,
+PrintPiece printPiece(const TriMesh& part, const PartSeams& own, const Vec3& direction, const PrintSettings& settings,
                       const TriMesh* whole, const std::vector<std::pair<Vec3, Vec3>>& seams) {
   const bool open = !boundaryEdges(part).empty();
   std::string why = "the input is not a closed solid free of self-intersections";
@@ -505,7 +519,7 @@ PrintPiece printPiece(const TriMesh& part, const Vec3& direction, const PrintSet
   for (const bool bounded : {true, false}) {
     if (!whole || !open) break;
     std::string reason;
-    std::optional<PrintPiece> piece = clippedPiece(*whole, part, direction, settings, seams, bounded, &reason);
+    std::optional<PrintPiece> piece = clippedPiece(*whole, part, own, direction, settings, seams, bounded, &reason);
     if (!piece) {
       if (bounded) why = reason;  // the first attempt's reason, the more telling one
       continue;
@@ -547,13 +561,16 @@ PrintResult printParts(const std::vector<TriMesh>& parts, const std::vector<Vec3
   using Inexact = CGAL::Surface_mesh<CGAL::Exact_predicates_inexact_constructions_kernel::Point_3>;
   const bool solidInput =
       boundaryEdges(whole).empty() && !CGAL::Polygon_mesh_processing::does_self_intersect(toSurfaceMesh<Inexact>(whole));
+  std::vector<PartSeams> own;
   std::vector<std::pair<Vec3, Vec3>> seams;  // every part's loops' planes
-  for (const TriMesh& part : parts)
-    for (const std::vector<int>& loop : boundaryLoops(part)) seams.push_back(loopPlane(part, loop));
+  for (const TriMesh& part : parts) {
+    own.push_back(partSeams(part));
+    seams.insert(seams.end(), own.back().planes.begin(), own.back().planes.end());
+  }
   // Serial: CGAL's lazy exact kernel, which the clipping uses, is not thread-safe.
   for (size_t i = 0; i < parts.size(); ++i) {
     progress.checkCancel();
-    result.pieces[i] = printPiece(parts[i], directions[i], settings, solidInput ? &whole : nullptr, seams);
+    result.pieces[i] = printPiece(parts[i], own[i], directions[i], settings, solidInput ? &whole : nullptr, seams);
     progress.report("print", double(i + 1) / parts.size());
   }
   return result;
