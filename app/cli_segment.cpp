@@ -3,6 +3,7 @@
 #include "core/check.h"
 #include "core/default_model.h"
 #include "core/mrf_io.h"
+#include "core/process_summary.h"
 
 #include <cmath>
 #include <cstdio>
@@ -15,59 +16,6 @@ namespace {
 
 LoadedMesh defaultModel() { return loadedFromMemory(makeDefaultModel(), "(built-in default model)"); }
 
-std::string idList(const std::vector<int>& ids) {
-  std::string s;
-  for (size_t i = 0; i < ids.size(); ++i) s += (i ? ", " : "") + std::to_string(ids[i]);
-  return s;
-}
-
-void printMoldSummary(const MoldResult& mold, LengthUnit units) {
-  std::fprintf(stderr, "parting: mold: wall %.4g, spout radius %.4g (%s)\n", mold.settings.wall,
-               mold.settings.spoutRadius, unitName(units));
-  for (size_t id = 0; id < mold.pieces.size(); ++id) {
-    const MoldPiece& p = mold.pieces[id];
-    std::string notes = p.spout ? ", pour spout" : "";
-    if (!p.spoutProblem.empty()) notes += ", NO SPOUT: " + p.spoutProblem;
-    if (!p.solidCheck.ok()) notes += ", SOLID CHECK FAILED: " + p.solidCheck.problem;
-    if (p.cavityCoverage < kMinCavityCoverage)
-      notes += ", INCOMPLETE: molds only " + std::to_string(static_cast<int>(100.0 * p.cavityCoverage)) +
-               "% of part " + std::to_string(id) + " (carved away for an earlier piece's path)";
-    if (!p.carveProblem.empty()) notes += ", " + p.carveProblem;
-    std::fprintf(stderr, "parting: mold_%02zu: %d faces, volume %.4g%s\n", id, p.solid.numFaces(), p.solidCheck.volume,
-                 notes.c_str());
-  }
-  const RemovabilityResult& r = mold.removability;
-  if (r.removable) {
-    std::fprintf(stderr, "parting: mold: the pieces come off in the order %s\n", idList(r.order).c_str());
-    return;
-  }
-  std::fprintf(stderr, "parting: mold: the pieces do NOT come apart: %s stay%s\n", idList(r.stuck).c_str(),
-               r.stuck.size() == 1 ? "s" : "");
-  for (const std::string& line : r.explain()) std::fprintf(stderr, "parting: mold:   %s\n", line.c_str());
-}
-
-void printPrintSummary(const PrintResult& print, LengthUnit units) {
-  std::fprintf(stderr, "parting: print: overhang %.4g degrees, base tolerance %.4g (%s)\n", print.settings.overhangAngle,
-               print.settings.baseTolerance, unitName(units));
-  for (size_t id = 0; id < print.pieces.size(); ++id) {
-    const PrintPiece& p = print.pieces[id];
-    const SupportReport& s = p.support;
-    std::string notes = ", stands on its " + p.standsOn;
-    if (!s.supportFree())
-      notes += ", NEEDS SUPPORT under " + std::to_string(s.supportFaces) + " faces (area " +
-               std::to_string(s.supportArea) + ") and " + std::to_string(s.islands) + " islands";
-    if (p.overhangFaces > 0)
-      notes += ", " + std::to_string(p.overhangFaces) + " faces of small parts merged in overhang";
-    if (!p.problem.empty()) notes += ", " + p.problem;
-    if (!p.solidCheck.ok()) notes += ", SOLID CHECK FAILED: " + p.solidCheck.problem;
-    std::fprintf(stderr, "parting: print_%02zu: %d faces, %.4g x %.4g x %.4g, %d caps (flat within %.3g)%s\n", id,
-                 p.solid.numFaces(), p.frame.extent.x(), p.frame.extent.y(), p.frame.extent.z(), p.caps,
-                 p.capFlatness, notes.c_str());
-  }
-  std::fprintf(stderr, print.supportFree() ? "parting: print: every piece prints without support\n"
-                                           : "parting: print: some pieces need support (see above)\n");
-}
-
 void printSummary(const PipelineResult& result, const CheckReport& report, const std::string& outDir) {
   const DeformedResult& d = result.deformed;
   const Energy& e = result.segmentation.energy;
@@ -77,20 +25,7 @@ void printSummary(const PipelineResult& result, const CheckReport& report, const
   if (result.options.process != Process::Print)
     std::fprintf(stderr, "parting: C1 violations %d before ARAP, %d after; %d faces remeshed; Hausdorff %.3g%% of the diagonal\n",
                  d.violatingBefore, d.violatingAfterArap, d.remeshedFaces, 100.0 * report.hausdorff);
-  if (result.mill) {
-    const MillSettings& s = result.mill->settings;
-    std::fprintf(stderr, "parting: mill: ball radius %.4g, stepover %.4g, feed %.4g, tolerance %.3g (%s)\n",
-                 s.toolRadius, s.stepover, s.feed, s.tolerance, unitName(result.options.units));
-    for (size_t id = 0; id < result.mill->parts.size(); ++id) {
-      const MilledPart& m = result.mill->parts[id];
-      std::fprintf(stderr, "parting: mill_%02zu: stock %.4g x %.4g x %.4g, %zu tool points, unreachable %.4g of %.4g (%.2f%%)%s\n",
-                   id, m.stockMax.x(), m.stockMax.y(), m.stockMax.z(), m.toolpath.size(), m.reach.unreachableArea,
-                   m.reach.area, m.reach.area > 0 ? 100.0 * m.reach.unreachableArea / m.reach.area : 0.0,
-                   m.solidCheck.ok() ? "" : (", SOLID CHECK FAILED: " + m.solidCheck.problem).c_str());
-    }
-  }
-  if (result.mold) printMoldSummary(*result.mold, result.options.units);
-  if (result.print) printPrintSummary(*result.print, result.options.units);
+  for (const SummaryLine& line : processSummary(result)) std::fprintf(stderr, "parting: %s\n", line.text.c_str());
   std::fprintf(stderr, "parting: check %s -> %s\n", report.ok ? "passed" : "FAILED", outDir.c_str());
 }
 

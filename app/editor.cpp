@@ -258,6 +258,10 @@ void EditorApp::handleRequests() {
   if (r.run) worker_.run();
   if (r.stop) worker_.stop();
   if (r.deform) worker_.deform();
+  if (r.makePieces) {
+    worker_.makePieces();
+    state_.view.showPieces = true;
+  }
   if (!r.exportDir.empty()) worker_.exportTo(r.exportDir);
   if (r.fitView) frameFaces(state_, {});
   if (!r.frameFaces.empty()) {

@@ -14,7 +14,8 @@ namespace {
 
 const std::set<std::string> kCommands = {"load",  "set",    "brush",   "radius",  "view",          "stroke",
                                          "erase_stroke", "stroke_across_seam", "undo", "redo", "run", "stop",
-                                         "restart", "deform", "wait", "wait_converged", "wait_sets", "save",
+                                         "restart", "deform", "pieces", "wait", "wait_converged", "wait_sets",
+                                         "wait_pieces", "save",
                                          "export", "quit"};
 
 double number(const std::vector<std::string>& w, size_t i, double fallback) {
@@ -81,7 +82,11 @@ void setOption(EditorState& s, const std::string& name, const std::string& value
   else if (name == "seed") o.seed = std::stoull(value);
   else if (name == "shell") o.shell = std::stoi(value) != 0;
   else if (name == "arap_iterations") o.arapIterations = std::stoi(value);
-  else throw InputError("script: unknown parameter '" + name + "'");
+  else if (name == "process") {
+    const std::optional<Process> p = parseProcess(value);
+    if (!p) throw InputError("script: unknown process '" + value + "' (mold, mill, print or surface)");
+    o.process = *p;
+  } else throw InputError("script: unknown parameter '" + name + "'");
   commitOptionsChange(s, before, name);
 }
 
@@ -169,9 +174,15 @@ bool EditorScript::execute(ScriptHost& host, const Line& line, double now) {
   else if (c == "stop") s.requests.stop = true;
   else if (c == "restart") s.requests.restart = true;
   else if (c == "deform") s.requests.deform = true;
+  else if (c == "pieces") s.requests.makePieces = true;
   else if (c == "wait") {
     waiting_ = true;
     return waited >= number(w, 1, 1.0);
+  } else if (c == "wait_pieces") {
+    waiting_ = true;
+    if (waited > number(w, 1, 600.0)) throw InputError(c + ": timed out");
+    const Snapshot* snap = s.snapshot.get();
+    return snap && snap->pieces && !snap->piecesStale && host.workerIdle() && !s.requests.makePieces && waited > 0.2;
   } else if (c == "wait_sets" || c == "wait_converged") {
     waiting_ = true;
     if (waited > number(w, 1, 600.0)) throw InputError(c + ": timed out");

@@ -4,7 +4,8 @@
 // the UI keeps drawing while a command waits.
 //   load PATH | load <default>        open a mesh or session
 //   set NAME VALUE                    gamma, lambda, directions, restarts, seed, shell (0/1),
-//                                     arap_iterations (recorded for undo like a panel edit)
+//                                     arap_iterations, process (mold|mill|print|surface)
+//                                     (recorded for undo like a panel edit)
 //   brush off|no-seam|no-deform       brush mode
 //   radius R                          brush radius, fraction of the bounding-box diagonal
 //   view NAME                         +x -x +y -y +z -z iso part
@@ -14,9 +15,11 @@
 //   erase_stroke ...                  like stroke, with the erase modifier
 //   undo | redo
 //   run | stop | restart | deform
+//   pieces                            make the process's solids, keep them up to date, show them
 //   wait SECONDS                      keep drawing
 //   wait_converged [TIMEOUT]          until the worker converged for the current constraints and is idle
 //   wait_sets [TIMEOUT]               until the candidate sets exist
+//   wait_pieces [TIMEOUT]             until up-to-date pieces are shown and the worker is idle
 //   save PATH                         save the session
 //   export DIR                        write the CLI's output directory
 //   quit

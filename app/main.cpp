@@ -221,6 +221,13 @@ int main(int argc, char** argv) {
   shot->add_option("--view", shotArgs.view, "+x -x +y -y +z -z iso part (default: the session's view, else iso)");
   shot->add_option("--exploded", shotArgs.exploded, "exploded-view amount 0..1 (default: the session's)");
   shot->add_flag("--panel", shotArgs.panel, "draw the editor's panel too");
+  shot->add_flag("--pieces", shotArgs.pieces,
+                 "show the process's solids (mold pieces, mill stock, print pieces) exploded, as the editor's "
+                 "Pieces button makes them (runs the optimization first when the input has no labeling)");
+  shot->add_flag("--heat-map", shotArgs.heatMap,
+                 "colour by the heat map: the deformation's displacement, or with --pieces --process mill the depth "
+                 "the tool cannot reach");
+  shot->add_option("--process", shotArgs.process, "mold, mill, print or surface (default: the session's, else mold)");
 #endif
 
   try {

@@ -3,6 +3,7 @@
 #include "app/editor_imgui_renderer.h"
 #include "app/gl_context.h"
 #include "app/session_io.h"
+#include "app/worker.h"
 #include "core/errors.h"
 #include "render/image.h"
 #include "render/renderer.h"
@@ -11,7 +12,9 @@
 #include <imgui.h>
 #include <stb_image_write.h>
 
+#include <chrono>
 #include <cstdio>
+#include <thread>
 
 namespace parting {
 namespace {
@@ -30,6 +33,43 @@ void applyViewName(EditorState& state, const std::string& name) {
     return;
   }
   if (!setStandardView(state.camera, name)) throw InputError("--view: unknown view '" + name + "'");
+}
+
+/// --pieces: the editor's own worker makes the solids, exactly as the
+/// Pieces button does: from the document's labeling, or from a fresh
+/// optimization run to convergence when it has none.
+void makePiecesHeadless(EditorState& state) {
+  if (state.options.process == Process::Surface)
+    throw InputError("--pieces: the surface process makes no solids (use --process mold, mill or print)");
+  WorkerOptions options;
+  options.autoDeform = false;
+  OptimizationWorker worker(options);
+  worker.setMesh(state.mesh);
+  worker.setOptions(state.options);
+  worker.setConstraints(state.constraints, state.constraintsVersion);
+  const Snapshot* document = state.snapshot.get();
+  const bool labelled = document && !document->labels.empty() && document->labelDirections;
+  if (labelled) worker.restoreLabeling(document->labels, *document->labelDirections);
+  else worker.run();
+  bool asked = false;
+  while (true) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    if (!worker.idle()) continue;
+    const std::shared_ptr<const Snapshot> snap = worker.latest();
+    if (snap->stage == "error") {
+      for (auto e = snap->messages.rbegin(); e != snap->messages.rend(); ++e)
+        if (e->level == LogEntry::Level::Error) throw std::runtime_error(e->text);
+      throw std::runtime_error("making the pieces failed");
+    }
+    if (!asked && (labelled || snap->converged)) {
+      worker.makePieces();
+      asked = true;
+    } else if (asked && snap->pieces && !snap->piecesStale) {
+      state.snapshot = snap;
+      state.view.showPieces = true;
+      return;
+    }
+  }
 }
 
 Image renderHeadless(EditorState& state, const ScreenshotArgs& args) {
@@ -77,8 +117,16 @@ int runScreenshot(const ScreenshotArgs& args) {
     }
     EditorState state;
     openDocument(state, args.input);
-    applyViewName(state, args.view);
+    if (!args.process.empty()) {
+      const std::optional<Process> process = parseProcess(args.process);
+      if (!process) throw InputError("--process: unknown process '" + args.process + "' (mold, mill, print or surface)");
+      state.options.process = *process;
+    }
     if (args.exploded >= 0) state.view.explode = std::min(args.exploded, 1.0f);
+    if (args.heatMap) state.view.heatMap = true;
+    if (args.pieces) makePiecesHeadless(state);
+    applyViewName(state, args.view);
+    if (args.pieces && args.view.empty()) frameFaces(state, {});  // the document's view direction, framing the exploded pieces
     const Image image = renderHeadless(state, args);
     if (!stbi_write_png(args.output.c_str(), image.width, image.height, 4, image.rgba.data(), image.width * 4)) {
       throw InputError(args.output, "cannot write PNG");

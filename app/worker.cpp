@@ -2,6 +2,7 @@
 
 #include "core/errors.h"
 #include "core/constraint_check.h"
+#include "ui/pieces_display.h"
 
 #include <chrono>
 #include <cmath>
@@ -32,9 +33,9 @@ struct OptimizationWorker::Pending {
   std::optional<std::pair<UserConstraints, uint64_t>> constraints;
   std::optional<std::pair<std::vector<int>, std::vector<Vec3>>> restore;
   std::optional<std::string> exportDir;
-  bool run = false, stop = false, restart = false, deform = false, quit = false;
+  bool run = false, stop = false, restart = false, deform = false, pieces = false, quit = false;
   bool any() const {
-    return mesh || options || constraints || restore || exportDir || run || stop || restart || deform || quit;
+    return mesh || options || constraints || restore || exportDir || run || stop || restart || deform || pieces || quit;
   }
 };
 
@@ -54,6 +55,11 @@ struct OptimizationWorker::State {
   std::optional<std::string> exportDir;
   std::shared_ptr<const DeformedResult> deformed;
   std::shared_ptr<const DeformedDisplay> deformedDisplay;
+  std::vector<int> deformedLabels;  ///< the labeling `deformed` was made from
+  bool needPieces = false;   ///< make the pieces of the current deformation
+  bool wantPieces = false;   ///< the user asked for pieces: remake them after every deformation
+  bool piecesStale = false;
+  std::shared_ptr<const PiecesDisplay> pieces;
   int64_t expansions = 0;
   std::string stage = "idle";
   double progress = 0.0, stageSeconds = 0.0;
@@ -68,8 +74,9 @@ struct OptimizationWorker::State {
   }
   bool hasWork() const {
     // Stopped means stopped: the sets are only (re)computed for a run, a deformation or an export.
-    const bool wanted = running || needDeform || exportDir;
-    return mesh && ((needSets && wanted) || needDeform || exportDir || (checkFeasibility && sets) || (running && sets));
+    const bool wanted = running || needDeform || exportDir || needPieces;
+    return mesh && ((needSets && wanted) || needDeform || exportDir || needPieces || (checkFeasibility && sets) ||
+                    (running && sets));
   }
 };
 
@@ -92,6 +99,7 @@ void OptimizationWorker::post(const std::function<void(Pending&)>& edit, bool ca
     edit(*pending_);
   }
   if (cancel) cancel_.store(true);
+  cancelPieces_.store(true);
   wake_.notify_one();
 }
 
@@ -118,6 +126,9 @@ void OptimizationWorker::restart() {
 }
 void OptimizationWorker::deform() {
   post([](Pending& p) { p.deform = true; }, false);
+}
+void OptimizationWorker::makePieces() {
+  post([](Pending& p) { p.pieces = true; }, false);
 }
 void OptimizationWorker::exportTo(const std::string& dir) {
   post([&](Pending& p) { p.exportDir = dir; }, false);
@@ -192,6 +203,8 @@ void OptimizationWorker::loop() {
     snap->expansions = s.expansions;
     snap->deformed = s.deformed;
     snap->deformedDisplay = s.deformedDisplay;
+    snap->pieces = s.pieces;
+    snap->piecesStale = s.piecesStale;
     snap->constraintsVersion = s.constraintsVersion;
     snap->messages.assign(s.messages.begin(), s.messages.end());
     snap->stageSeconds = s.stageSeconds;
@@ -216,6 +229,8 @@ void OptimizationWorker::loop() {
       s.solver.reset();
       s.deformed.reset();
       s.deformedDisplay.reset();
+      s.pieces.reset();
+      s.needPieces = s.wantPieces = s.piecesStale = false;
       s.restore.reset();
       s.constraints = {};
       if (s.mesh) s.constraints.resize(s.mesh->loaded.mesh.numFaces());
@@ -244,6 +259,8 @@ void OptimizationWorker::loop() {
         s.converged = false;
       }
       s.haveOptions = true;
+      if (s.pieces) s.piecesStale = true;
+      if (s.wantPieces) s.needPieces = true;  // a wall or tool change needs no new labeling
     }
     if (p.constraints) {
       s.constraints = p.constraints->first;
@@ -265,8 +282,9 @@ void OptimizationWorker::loop() {
       s.expansions = 0;
     }
     if (p.run) s.running = true;
-    if (p.stop) s.running = false;
+    if (p.stop) s.running = s.needPieces = false;
     if (p.deform) s.needDeform = true;
+    if (p.pieces) s.needPieces = s.wantPieces = true;
     if (p.exportDir) s.exportDir = p.exportDir;
   };
 
@@ -333,16 +351,23 @@ void OptimizationWorker::loop() {
     snapshot(result.converged || result.improved);
   };
 
+  // A reopened session has a labeling but no solver until something needs one.
+  auto ensureSolver = [&] {
+    if (!s.solver && s.sets && s.restore) createSolver();
+    return s.solver != nullptr;
+  };
+
   auto deformNow = [&] {
-    if (!s.solver) {
+    if (!ensureSolver()) {
       s.needDeform = false;
       return;
     }
-    const std::vector<int> labels = s.solver->labels();
+    std::vector<int> labels = s.solver->labels();
     timed("deform", [&] {
       s.deformed = std::make_shared<const DeformedResult>(
           deformAndRemesh(*s.mesh, *s.sets, labels, s.constraints, s.options, progress));
     });
+    s.deformedLabels = std::move(labels);
     s.deformedDisplay = std::make_shared<const DeformedDisplay>(makeDeformedDisplay(*s.deformed, minFacing(s.options)));
     s.needDeform = false;
     s.stage = s.converged ? "converged" : "idle";
@@ -350,16 +375,14 @@ void OptimizationWorker::loop() {
                                      std::to_string(s.deformed->violatingAfterArap) + " faces violate (C1), " +
                                      std::to_string(s.deformed->remeshedFaces) + " remeshed");
     for (const std::string& f : s.deformed->failures) s.log(LogEntry::Level::Warning, f);
+    if (s.pieces) s.piecesStale = true;
+    if (s.wantPieces) s.needPieces = true;
   };
 
-  auto exportNow = [&] {
-    const std::string dir = *s.exportDir;
-    s.exportDir.reset();
-    if (!s.solver) {
-      s.log(LogEntry::Level::Error, "export: nothing to export yet (run the optimization first)");
-      return;
-    }
-    if (!s.deformed) deformNow();
+  // The current labeling and its deformation as runPipeline would return them,
+  // with the process stage run (issue #5): what export writes and the pieces view shows.
+  auto processResult = [&](const Progress& stageProgress) {
+    if (!s.deformed || s.deformedLabels != s.solver->labels()) deformNow();
     PipelineResult result;
     result.options = s.options;
     result.directions = s.directions;
@@ -368,10 +391,54 @@ void OptimizationWorker::loop() {
     result.segmentation.energy = s.solver->energy();
     result.segmentation.stats = s.solver->stats();
     result.deformed = *s.deformed;
-    runProcessStage(*s.mesh, result);
+    runProcessStage(*s.mesh, result, stageProgress);
+    return result;
+  };
+
+  auto publishPieces = [&](const PipelineResult& result) {
+    s.pieces = std::make_shared<const PiecesDisplay>(makePiecesDisplay(result));
+    s.piecesStale = false;
+    for (const SummaryLine& line : s.pieces->summary) {
+      if (line.problem) s.log(LogEntry::Level::Warning, line.text);
+    }
+    if (!s.pieces->summary.empty()) s.log(LogEntry::Level::Info, s.pieces->summary.back().text);
+  };
+
+  auto exportNow = [&] {
+    const std::string dir = *s.exportDir;
+    s.exportDir.reset();
+    if (!ensureSolver()) {
+      s.log(LogEntry::Level::Error, "export: nothing to export yet (run the optimization first)");
+      return;
+    }
+    const PipelineResult result = processResult(progress);
     timed("export", [&] { writeOutputDirectory(dir, *s.mesh, result, s.mesh->loaded.path.empty()); });
+    if (result.options.process != Process::Surface) publishPieces(result);
+    s.needPieces = false;
     s.stage = "idle";
     s.log(LogEntry::Level::Info, "exported to " + dir);
+  };
+
+  auto piecesNow = [&] {
+    s.needPieces = false;
+    if (s.options.process == Process::Surface) {
+      s.log(LogEntry::Level::Info, "pieces: the surface process makes no solids; choose mold, mill or print");
+      s.wantPieces = false;
+      s.pieces.reset();
+      return;
+    }
+    if (!ensureSolver()) {
+      s.log(LogEntry::Level::Error, "pieces: nothing to make yet (run the optimization first)");
+      return;
+    }
+    if (!s.deformed || s.deformedLabels != s.solver->labels()) deformNow();
+    s.needPieces = false;
+    Progress stageProgress = progress;
+    stageProgress.cancel = &cancelPieces_;
+    std::optional<PipelineResult> result;
+    timed("pieces", [&] { result = processResult(stageProgress); });
+    publishPieces(*result);
+    s.stage = s.converged ? "converged" : "idle";
   };
 
   while (true) {
@@ -382,6 +449,7 @@ void OptimizationWorker::loop() {
       edits = std::move(*pending_);
       *pending_ = Pending{};
       cancel_.store(false);
+      cancelPieces_.store(false);
       busy_.store(true);
     }
     if (edits.quit) break;
@@ -389,7 +457,7 @@ void OptimizationWorker::loop() {
       applyEdits(edits);
       if (edits.any()) snapshot(true);
       if (!s.mesh) {
-      } else if (s.needSets && (s.running || s.needDeform || s.exportDir)) {
+      } else if (s.needSets && (s.running || s.needDeform || s.exportDir || s.needPieces)) {
         computeSets();
       } else if (s.needSets) {
         s.stage = "stopped";
@@ -405,12 +473,14 @@ void OptimizationWorker::loop() {
         deformNow();
       } else if (s.exportDir) {
         exportNow();
+      } else if (s.needPieces) {
+        piecesNow();
       }
     } catch (const Cancelled&) {
       s.stage = "cancelled";
     } catch (const std::exception& e) {
       s.log(LogEntry::Level::Error, e.what());
-      s.running = s.needDeform = s.needSets = false;
+      s.running = s.needDeform = s.needSets = s.needPieces = false;
       s.exportDir.reset();
       s.stage = "error";
     }

@@ -59,6 +59,11 @@ class OptimizationWorker {
   void stop();     ///< pause (cancels a running stage within one bounded step)
   void restart();  ///< new random labeling (seed from the options), then run
   void deform();   ///< deform + remesh the current labeling
+  /// Makes the process's solids (mold pieces, mill stock, print pieces) of
+  /// the current deformation (deforming first if needed) into
+  /// Snapshot::pieces, and makes them again after every later deformation.
+  /// Any other edit cancels a pieces stage that is running; it restarts after.
+  void makePieces();
   /// Writes the CLI's output directory (core/pipeline.h writeOutputDirectory) for the current labeling.
   void exportTo(const std::string& dir);
 
@@ -79,6 +84,7 @@ class OptimizationWorker {
   std::condition_variable wake_;
   std::unique_ptr<Pending> pending_;
   std::atomic<bool> cancel_{false};
+  std::atomic<bool> cancelPieces_{false};  ///< set by every edit: making pieces (seconds) never delays one
   std::atomic<bool> busy_{false};
   std::unique_ptr<State> state_;  ///< touched only by the worker thread
   std::thread thread_;

@@ -214,8 +214,10 @@ std::vector<CandidateSet> printCandidateSets(const TriMesh& mesh, const std::vec
   return sets;
 }
 
-SupportReport printSupport(const TriMesh& solid, const Vec3& upIn, const PrintSettings& settings) {
+SupportReport printSupport(const TriMesh& solid, const Vec3& upIn, const PrintSettings& settings,
+                           std::vector<uint8_t>* faceNeedsSupport) {
   SupportReport r;
+  if (faceNeedsSupport) faceNeedsSupport->assign(solid.F.size(), 0);
   if (solid.V.empty() || !(upIn.norm() > 0.0)) return r;
   const Vec3 up = upIn.normalized();
   std::vector<double> h(solid.V.size());
@@ -223,7 +225,8 @@ SupportReport printSupport(const TriMesh& solid, const Vec3& upIn, const PrintSe
   for (size_t v = 0; v < h.size(); ++v) lowest = std::min(lowest, h[v] = up.dot(solid.V[v]));
   const double plate = lowest + settings.baseTolerance, cosLimit = settings.cosLimit();
   std::vector<char> hasLowerOrEqual(h.size(), 0);
-  for (const Face& t : solid.F) {
+  for (size_t f = 0; f < solid.F.size(); ++f) {
+    const Face& t = solid.F[f];
     for (int k = 0; k < 3; ++k) {
       const int a = t[k], b = t[(k + 1) % 3];
       if (h[b] <= h[a]) hasLowerOrEqual[a] = 1;
@@ -237,6 +240,7 @@ SupportReport printSupport(const TriMesh& solid, const Vec3& upIn, const PrintSe
     } else if (up.dot(n) < (-cosLimit - kCosSlack) * n.norm()) {  // Eq. 17 violated above the plate
       r.supportArea += area;
       ++r.supportFaces;
+      if (faceNeedsSupport) (*faceNeedsSupport)[f] = 1;
     }
   }
   for (size_t v = 0; v < h.size(); ++v) r.islands += !hasLowerOrEqual[v] && h[v] > plate;

@@ -89,6 +89,9 @@ struct SupportReport {
   bool supportFree() const { return supportFaces == 0 && islands == 0; }
 };
 /// The solid's support needs with `up` as the build direction (need not be unit).
-SupportReport printSupport(const TriMesh& solid, const Vec3& up, const PrintSettings& settings);
+/// `faceNeedsSupport`, when given, gets 1 per face counted in supportFaces
+/// (the editor's pieces view marks them).
+SupportReport printSupport(const TriMesh& solid, const Vec3& up, const PrintSettings& settings,
+                           std::vector<uint8_t>* faceNeedsSupport = nullptr);
 
 }  // namespace parting

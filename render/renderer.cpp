@@ -173,7 +173,7 @@ struct Renderer::Impl {
         meshProgram(api, "mesh.vert.glsl", "", "mesh.frag.glsl"),
         lineProgram(api, "lines.vert.glsl", "", "lines.frag.glsl"),
         legendProgram(api, "legend.vert.glsl", "", "legend.frag.glsl"),
-        original(api), deformed(api),
+        original(api), deformed(api), pieces(api),
         partColors(api, GL_RGBA32F), partOffsets(api, GL_RGBA32F),
         batchVao(api), batchPositions(api), batchColors(api), batchNormals(api),
         legendVao(api), legendPositions(api), legendT(api) {}
@@ -250,7 +250,7 @@ struct Renderer::Impl {
 
   const GlApi& gl;
   GlProgram meshProgram, lineProgram, legendProgram;
-  LayerGpu original, deformed;
+  LayerGpu original, deformed, pieces;
   GlBufferTexture partColors, partOffsets;
   GlVertexArray batchVao;
   GlBuffer batchPositions, batchColors, batchNormals;
@@ -276,12 +276,13 @@ void Renderer::draw(const Scene& scene, const Camera& camera, int x, int y, int 
   gl.Clear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
   gl.Viewport(x, y, width, height);
 
-  const bool useDeformed = v.showDeformed && scene.deformed.mesh;
-  const SceneLayer& layer = useDeformed ? scene.deformed : scene.original;
+  const bool usePieces = v.showPieces && scene.pieces.mesh;
+  const bool useDeformed = !usePieces && v.showDeformed && scene.deformed.mesh;
+  const SceneLayer& layer = usePieces ? scene.pieces : useDeformed ? scene.deformed : scene.original;
   if (!layer.mesh || layer.mesh->F.empty()) return;
-  LayerGpu& gpu = useDeformed ? r.deformed : r.original;
+  LayerGpu& gpu = usePieces ? r.pieces : useDeformed ? r.deformed : r.original;
   syncLayer(gpu, layer);
-  const std::vector<ScenePart>& parts = useDeformed ? scene.deformedParts : scene.parts;
+  const std::vector<ScenePart>& parts = usePieces ? scene.pieceParts : useDeformed ? scene.deformedParts : scene.parts;
   r.uploadParts(parts, v.explode, gpu.diagonal);
 
   const Eigen::Matrix4f vp = camera.projection(static_cast<double>(width) / std::max(height, 1)) * camera.view();

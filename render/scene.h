@@ -64,6 +64,7 @@ struct ViewSettings {
   bool heatMap = false;            ///< colour by per-vertex displacement instead of parts
   float heatMax = 0.0f;            ///< value mapped to the top of the colour scale (0 = max of the data)
   bool showDeformed = false;       ///< draw the deformed layer instead of the original (if present)
+  bool showPieces = false;         ///< draw the process's solids (pieces layer) instead (if present)
   float explode = 0.0f;            ///< exploded view, 0..1: parts move out by explode * diagonal/2 along d
   int selectedPart = -1;           ///< highlighted part (others dimmed), -1 = none
   std::optional<Vec3> buildVolume; ///< (C4) box size drawn at the bounding-box minimum, input units
@@ -76,6 +77,9 @@ struct Scene {
   SceneLayer deformed;              ///< drawn when view.showDeformed and deformed.mesh is set
   std::vector<ScenePart> parts;     ///< indexed by the part bits of faceData
   std::vector<ScenePart> deformedParts;  ///< parts of the deformed layer (same order)
+  SceneLayer pieces;                ///< the process's solids (mold pieces, mill stock, print pieces), drawn when
+                                    ///< view.showPieces and pieces.mesh is set; part bits = piece index
+  std::vector<ScenePart> pieceParts;     ///< per piece: the direction it explodes along, its colour
   ViewSettings view;
 };
 

@@ -115,6 +115,42 @@ TEST(Screenshot, SessionShowsPartsAndSeam) {
   EXPECT_TRUE(isBackground(readPng(args.output).at(80, 60)));
 }
 
+TEST(Screenshot, MoldPiecesOfASessionComeApartExploded) {
+  // Issue #5's pieces view: the worker makes the two mold halves of the
+  // session's +z / -z labeling; exploded, they leave the equator empty.
+  const SphereSession fixture("screenshot_pieces");
+  ScreenshotArgs args;
+  args.input = fixture.sessionPath;
+  args.output = fixture.dir + "/pieces.png";
+  args.width = 240;
+  args.height = 240;
+  args.pieces = true;
+  args.exploded = 0.5f;  // the session's camera looks along -x, z up
+  ASSERT_EQ(runScreenshot(args), 0);
+  const Png png = readPng(args.output);
+  ASSERT_EQ(png.height, 240);
+  const Eigen::Vector3f c0 = partColor(0), c1 = partColor(1);
+  auto closer = [](const std::array<int, 3>& p, const Eigen::Vector3f& a, const Eigen::Vector3f& b) {
+    const Eigen::Vector3f q(p[0], p[1], p[2]);
+    const Eigen::Vector3f n = q / std::max(q.sum(), 1.0f);
+    return (n - a / a.sum()).norm() < (n - b / b.sum()).norm();
+  };
+  int top = 0, bottom = 0, red = 0, middle = 0;
+  for (int y = 0; y < png.height; ++y) {
+    for (int x = 0; x < png.width; ++x) {
+      const auto p = png.at(x, y);
+      if (isBackground(p)) continue;
+      red += p[0] > 200 && p[1] < 40 && p[2] < 40;
+      (y < png.height / 2 ? top : bottom) += closer(p, y < png.height / 2 ? c0 : c1, y < png.height / 2 ? c1 : c0);
+      middle += std::abs(y - png.height / 2) <= 2;
+    }
+  }
+  EXPECT_GT(top, 500) << "piece 0 (pulled +z) above";
+  EXPECT_GT(bottom, 500) << "piece 1 (pulled -z) below";
+  EXPECT_EQ(middle, 0) << "the pieces moved apart along their directions";
+  EXPECT_EQ(red, 0) << "nothing is marked: the halves come off and are valid solids";
+}
+
 TEST(Screenshot, PanelIsDrawn) {
   const SphereSession fixture("screenshot_panel");
   ScreenshotArgs args;
@@ -222,6 +258,8 @@ TEST(Screenshot, CommandLine) {
   oneLineError("screenshot '" + dir + "/box.obj' -o '" + dir + "/x.png' --view sideways", "sideways");
   oneLineError("screenshot '" + dir + "/missing.obj' -o '" + dir + "/x.png'", "missing.obj");
   oneLineError("edit '" + dir + "/box.obj'", "no display");
+  oneLineError("screenshot '" + dir + "/box.obj' -o '" + dir + "/x.png' --pieces --process surface", "surface");
+  oneLineError("screenshot '" + dir + "/box.obj' -o '" + dir + "/x.png' --process printer", "printer");
 }
 
 TEST(Screenshot, RealMesh) {

@@ -1,5 +1,8 @@
 #include "ui/editor_state.h"
 
+#include "render/renderer.h"
+#include "ui/pieces_display.h"
+
 #include <algorithm>
 #include <cmath>
 
@@ -101,9 +104,32 @@ void commitOptionsChange(EditorState& state, const PipelineOptions& before, cons
   state.requests.optionsChanged = true;
 }
 
+namespace {
+
+/// The bounding box of the pieces as the renderer places them: each moved
+/// out along its direction by the exploded view's offset.
+std::array<Vec3, 2> explodedPiecesBox(const PiecesDisplay& pieces, float explode) {
+  const double diagonal = boundingBoxDiagonal(pieces.mesh);
+  Vec3 lo = Vec3::Constant(1e300), hi = -lo;
+  for (size_t f = 0; f < pieces.mesh.F.size(); ++f) {
+    const size_t piece = pieces.faceData[f] & kPartMask;
+    const Vec3 offset = piece < pieces.parts.size() ? explodeOffset(pieces.parts[piece], explode, diagonal) : Vec3::Zero();
+    for (const int v : pieces.mesh.F[f]) lo = lo.cwiseMin(pieces.mesh.V[v] + offset), hi = hi.cwiseMax(pieces.mesh.V[v] + offset);
+  }
+  return {lo, hi};
+}
+
+}  // namespace
+
 void frameFaces(EditorState& state, const std::vector<int>& faces) {
   if (!state.mesh) return;
   const TriMesh& m = state.mesh->loaded.mesh;
+  const Snapshot* snap = state.snapshot.get();
+  if (faces.empty() && state.view.showPieces && snap && snap->pieces && !snap->pieces->mesh.F.empty()) {
+    const auto box = explodedPiecesBox(*snap->pieces, state.view.explode);
+    state.camera.fit(box[0], box[1]);
+    return;
+  }
   if (faces.empty()) {
     const auto box = boundingBox(m);
     state.camera.fit(box[0], box[1]);
@@ -130,6 +156,8 @@ void SceneSync::update(const EditorState& state, Scene& scene) {
   if (!state.mesh) {
     scene.original.mesh = nullptr;
     scene.deformed.mesh = nullptr;
+    scene.pieces.mesh = nullptr;
+    pieces_ = nullptr;
     return;
   }
   const PreparedMesh& mesh = *state.mesh;
@@ -170,6 +198,19 @@ void SceneSync::update(const EditorState& state, Scene& scene) {
     }
     scene.original.scalarVersion = newVersion();
   }
+  const PiecesDisplay* pieces = snap ? snap->pieces.get() : nullptr;
+  if (meshChanged || pieces != pieces_) {
+    scene.pieces.mesh = pieces ? &pieces->mesh : nullptr;
+    if (pieces) {
+      scene.pieces.geometryVersion = newVersion();
+      scene.pieces.faceData = pieces->faceData;
+      scene.pieces.faceDataVersion = newVersion();
+      scene.pieces.vertexScalar = pieces->vertexScalar;
+      scene.pieces.scalarVersion = newVersion();
+      scene.pieceParts = pieces->parts;
+    }
+  }
+  pieces_ = pieces;
   mesh_ = &mesh;
   meshVersion_ = state.meshVersion;
   generation_ = generation;

@@ -30,6 +30,7 @@ struct EditorRequests {
   bool stop = false;           ///< pause the worker
   bool restart = false;        ///< new random labeling, then run
   bool deform = false;         ///< deform + remesh the current labeling
+  bool makePieces = false;     ///< make the process's solids (and keep them up to date), show them
   bool optionsChanged = false; ///< options edited: the worker re-plans what to recompute
   bool constraintsChanged = false;
   bool fitView = false;
@@ -109,6 +110,7 @@ class SceneSync {
   uint64_t meshVersion_ = 0, generation_ = ~0ull, constraintsVersion_ = ~0ull, framedVersion_ = ~0ull;
   const DeformedResult* deformed_ = nullptr;
   const DisplayParts* parts_ = nullptr;
+  const PiecesDisplay* pieces_ = nullptr;
 };
 
 }  // namespace parting

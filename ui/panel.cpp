@@ -1,5 +1,7 @@
 #include "ui/panel.h"
 
+#include "ui/pieces_display.h"
+
 #include <imgui.h>
 #include <imgui_stdlib.h>
 
@@ -133,6 +135,13 @@ void runSection(EditorState& s) {
   if (ImGui::Button("Restart")) s.requests.restart = true;
   ImGui::SameLine();
   if (ImGui::Button("Deform")) s.requests.deform = true;
+  ImGui::SameLine();
+  ImGui::BeginDisabled(s.options.process == Process::Surface);
+  if (ImGui::Button("Pieces")) s.requests.makePieces = true;
+  if (ImGui::IsItemHovered(ImGuiHoveredFlags_AllowWhenDisabled))
+    ImGui::SetTooltip("make the %s solids and keep them up to date (O shows / hides them)",
+                      processName(s.options.process));
+  ImGui::EndDisabled();
   if (snap) {
     char overlay[96];
     std::snprintf(overlay, sizeof overlay, "%s %.0f%%", snap->stage.c_str(), 100.0 * snap->progress);
@@ -209,6 +218,21 @@ void partSection(EditorState& s) {
   ImGui::EndTable();
 }
 
+/// Issue #5: what the process made of the parts, in the CLI's words, with the
+/// lines that need the user's attention in red (their pieces are red in the view).
+void piecesSection(EditorState& s) {
+  const Snapshot* snap = s.snapshot.get();
+  if (!snap || !snap->pieces || !ImGui::CollapsingHeader("Pieces", ImGuiTreeNodeFlags_DefaultOpen)) return;
+  const PiecesDisplay& pieces = *snap->pieces;
+  if (snap->piecesStale) ImGui::TextColored(ImVec4(1, 0.85f, 0.3f, 1), "out of date: being made again");
+  ImGui::BeginChild("pieces", ImVec2(0, 120), true, ImGuiWindowFlags_HorizontalScrollbar);
+  for (const SummaryLine& line : pieces.summary) {
+    if (line.problem) ImGui::TextColored(ImVec4(1, 0.4f, 0.4f, 1), "%s", line.text.c_str());
+    else ImGui::TextUnformatted(line.text.c_str());
+  }
+  ImGui::EndChild();
+}
+
 void viewSection(EditorState& s) {
   if (!ImGui::CollapsingHeader("View", ImGuiTreeNodeFlags_DefaultOpen)) return;
   ViewSettings& v = s.view;
@@ -225,6 +249,10 @@ void viewSection(EditorState& s) {
   ImGui::Checkbox("heat map", &v.heatMap);
   ImGui::SameLine();
   ImGui::Checkbox("deformed", &v.showDeformed);
+  ImGui::SameLine();
+  ImGui::BeginDisabled(!s.snapshot || !s.snapshot->pieces);
+  ImGui::Checkbox("pieces", &v.showPieces);
+  ImGui::EndDisabled();
   ImGui::SliderFloat("exploded", &v.explode, 0.0f, 1.0f);
   for (const char* name : {"+x", "-x", "+y", "-y", "+z", "-z", "iso"}) {
     if (ImGui::SmallButton(name)) s.requests.standardView = name;
@@ -295,6 +323,7 @@ void drawPanel(EditorState& state, float height) {
   runSection(state);
   statisticsSection(state);
   partSection(state);
+  piecesSection(state);
   viewSection(state);
   brushSection(state);
   logSection(state);
@@ -322,10 +351,16 @@ void drawHelpWindow(EditorState& state) {
 }
 
 void drawLegendLabels(const EditorState& state, float x0, float width, float height) {
-  if (!state.view.heatMap || !state.snapshot || !state.snapshot->deformed) return;
+  const Snapshot* snap = state.snapshot.get();
+  if (!state.view.heatMap || !snap) return;
+  // The pieces view's heat map is the mill's unreachable depth; otherwise the deformation's displacement.
+  const bool pieces = state.view.showPieces && snap->pieces;
+  if (!pieces && !snap->deformed) return;
   float maxValue = state.view.heatMax;
-  if (maxValue <= 0) {
-    for (const Vec3& d : state.snapshot->deformed->vertexDisplacement) maxValue = std::max(maxValue, float(d.norm()));
+  if (maxValue <= 0 && pieces) {
+    for (const float d : snap->pieces->vertexScalar) maxValue = std::max(maxValue, d);
+  } else if (maxValue <= 0) {
+    for (const Vec3& d : snap->deformed->vertexDisplacement) maxValue = std::max(maxValue, float(d.norm()));
   }
   // The bar spans NDC x 0.86..0.92, y -0.7..0.7 (render/renderer.cpp).
   ImDrawList* draw = ImGui::GetForegroundDrawList();
@@ -333,7 +368,8 @@ void drawLegendLabels(const EditorState& state, float x0, float width, float hei
   std::snprintf(text, sizeof text, "%.3g", maxValue);
   draw->AddText(ImVec2(x0 + width * 0.965f - 40, height * 0.15f - 7), IM_COL32_WHITE, text);
   draw->AddText(ImVec2(x0 + width * 0.965f - 40, height * 0.85f - 7), IM_COL32_WHITE, "0");
-  draw->AddText(ImVec2(x0 + width * 0.93f - 100, height * 0.10f), IM_COL32_WHITE, "displacement");
+  draw->AddText(ImVec2(x0 + width * 0.93f - 100, height * 0.10f), IM_COL32_WHITE,
+                pieces ? "unreachable depth" : "displacement");
 }
 
 const std::vector<Shortcut>& shortcuts() {
@@ -350,9 +386,10 @@ const std::vector<Shortcut>& shortcuts() {
       {'W', false, false, "W", "wireframe"},
       {'S', false, false, "S", "seams"},
       {'A', false, false, "A", "direction arrows"},
-      {'M', false, false, "M", "displacement heat map"},
+      {'M', false, false, "M", "heat map: displacement; mill unreachable depth on pieces"},
       {'T', false, false, "T", "original / deformed"},
       {'E', false, false, "E", "exploded view on / off"},
+      {'O', false, false, "O", "the process's pieces on / off (made on first use)"},
       {'L', false, false, "L", "flat / smooth shading"},
       {'Z', true, false, "Ctrl+Z", "undo"},
       {'Y', true, false, "Ctrl+Y, Ctrl+Shift+Z", "redo"},
@@ -390,6 +427,10 @@ bool applyShortcut(EditorState& s, int key, bool ctrl, bool shift) {
     case 'M': v.heatMap = !v.heatMap; break;
     case 'T': v.showDeformed = !v.showDeformed; break;
     case 'E': v.explode = v.explode > 0 ? 0.0f : 0.4f; break;
+    case 'O':
+      v.showPieces = !v.showPieces;
+      if (v.showPieces && (!s.snapshot || !s.snapshot->pieces)) s.requests.makePieces = true;
+      break;
     case 'L': v.flatShading = !v.flatShading; break;
     case '\t': s.showPanel = !s.showPanel; break;
     case 27: s.selectedPart = -1; break;

@@ -13,6 +13,8 @@
 
 namespace parting {
 
+struct PiecesDisplay;  // ui/pieces_display.h
+
 /// Parts of a labeling as the viewer and the panel show them.
 struct DisplayParts {
   std::vector<int> facePart;          ///< per face: part index (-1 = unlabelled)
@@ -65,6 +67,8 @@ struct Snapshot {
   std::vector<int> hardViolations;    ///< faces touching an infinite term (infeasible constraints)
   std::shared_ptr<const DeformedResult> deformed;  ///< latest deformation of `labels`, may be null
   std::shared_ptr<const DeformedDisplay> deformedDisplay;  ///< its drawable form (set with `deformed`)
+  std::shared_ptr<const PiecesDisplay> pieces;  ///< the process's solids of the latest deformation, may be null
+  bool piecesStale = false;           ///< `pieces` predate the latest deformation or option change
   uint64_t constraintsVersion = 0;    ///< version of the constraints `labels` was optimized for
   std::vector<LogEntry> messages;     ///< the worker's recent messages, newest last (bounded)
   double stageSeconds = 0.0;          ///< wall time of the last finished stage
