@@ -870,6 +870,7 @@ CheckReport checkOutputDirectory(const std::string& inputPath, const std::string
     for (const PartEntry& p : entries) directions.push_back(p.direction);
     report.global.push_back(allReadable ? checkMoldRemoval(*result, meshes, directions, outDir, progress)
                                         : skippedItem("removal", "needs every part file"));
+    report.global.push_back(checkMoldKeys(*result, outDir));
   }
   if (distance >= 0.0)
     report.global.push_back(deviationItem(distance, boundingBoxDiagonal(input->mesh), options, &report.hausdorff));

@@ -68,4 +68,34 @@ TriMesh transformed(const TriMesh& mesh, const UnitTransform& t, bool inverse) {
   return out;
 }
 
+std::vector<Vec3> sampleSurface(const TriMesh& mesh, int count, std::vector<int>* faceOf) {
+  std::vector<Vec3> out;
+  if (faceOf) faceOf->clear();
+  const std::vector<double> areas = faceAreas(mesh);
+  double total = 0.0;
+  for (double a : areas) total += a;
+  if (!(total > 0.0) || count <= 0) return out;
+  out.reserve(count + 1);
+  const double step = total / count;
+  double next = 0.5 * step, cumulative = 0.0;
+  uint64_t state = 0x9E3779B97F4A7C15ull;
+  const auto uniform = [&state] {
+    state ^= state << 13, state ^= state >> 7, state ^= state << 17;
+    return 0.05 + 0.9 * static_cast<double>(state >> 11) / static_cast<double>(1ull << 53);
+  };
+  for (int f = 0; f < mesh.numFaces(); ++f) {
+    cumulative += areas[f];
+    for (; next < cumulative; next += step) {
+      const double s = std::sqrt(uniform()), t = uniform();
+      const Vec3& a = mesh.V[mesh.F[f][0]];
+      const Vec3& b = mesh.V[mesh.F[f][1]];
+      const Vec3& c = mesh.V[mesh.F[f][2]];
+      out.push_back((1.0 - s) * a + s * (1.0 - t) * b + s * t * c);
+      if (faceOf) faceOf->push_back(f);
+    }
+  }
+  return out;
+}
+
+
 }  // namespace parting

@@ -57,4 +57,11 @@ UnitTransform unitCubeTransform(const TriMesh& mesh);
 /// Applies `toUnit` (or `toInput` when `inverse`) to every vertex.
 TriMesh transformed(const TriMesh& mesh, const UnitTransform& t, bool inverse = false);
 
+/// Deterministic points spread over a mesh by area: systematic sampling along
+/// the cumulative area (every face gets its share, large faces several
+/// points), each at a pseudo-random interior barycentric position so that
+/// rays avoid the mesh's own edges and vertices.
+/// `faceOf`, when given, gets the face of each point.
+std::vector<Vec3> sampleSurface(const TriMesh& mesh, int count, std::vector<int>* faceOf = nullptr);
+
 }  // namespace parting

@@ -3,49 +3,26 @@
 #include "core/cgal_mesh.h"
 #include "core/errors.h"
 #include "core/height_field_solid.h"
+#include "core/mesh_boolean.h"
 #include "core/mesh_io.h"
+#include "core/mold_keys.h"
 
 #include <CGAL/AABB_traits.h>
 #include <CGAL/AABB_tree.h>
 #include <CGAL/AABB_triangle_primitive.h>
-#include <CGAL/Exact_predicates_exact_constructions_kernel.h>
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
-#include <CGAL/Polygon_mesh_processing/corefinement.h>
 #include <CGAL/Surface_mesh.h>
-#include <CGAL/Surface_mesh_simplification/Policies/Edge_collapse/Bounded_normal_change_placement.h>
-#include <CGAL/Surface_mesh_simplification/Policies/Edge_collapse/Edge_length_cost.h>
-#include <CGAL/Surface_mesh_simplification/Policies/Edge_collapse/Edge_length_stop_predicate.h>
-#include <CGAL/Surface_mesh_simplification/Policies/Edge_collapse/Midpoint_placement.h>
-#include <CGAL/Surface_mesh_simplification/edge_collapse.h>
 
+#include <algorithm>
 #include <cmath>
 
 namespace parting {
 
 namespace {
 
-// Exact constructions: the intersection points of the corefinement are exact,
-// so the result is a valid solid before its points are rounded to doubles.
-using Kernel = CGAL::Exact_predicates_exact_constructions_kernel;
-using SurfaceMesh = CGAL::Surface_mesh<Kernel::Point_3>;
-
 void requireLength(const std::optional<double>& v, const char* what) {
   if (v && !(std::isfinite(*v) && *v > 0.0 && *v < 1e12))
     throw InputError(std::string("invalid parameter: ") + what + " must be a positive length (model units)");
-}
-
-// Collapses the edges shorter than `tolerance`, shortest first, unless a
-// collapse would turn a face over. Corefinement cuts near existing vertices
-// leave such edges; rounded to float (STL) they become zero-area faces.
-TriMesh collapseShortEdges(const TriMesh& m, double tolerance) {
-  using Mesh = CGAL::Surface_mesh<CGAL::Exact_predicates_inexact_constructions_kernel::Point_3>;
-  namespace SMS = CGAL::Surface_mesh_simplification;
-  Mesh mesh = toSurfaceMesh<Mesh>(m);
-  SMS::Edge_length_stop_predicate<double> stop(tolerance);
-  SMS::edge_collapse(mesh, stop,
-                     CGAL::parameters::get_cost(SMS::Edge_length_cost<Mesh>())
-                         .get_placement(SMS::Bounded_normal_change_placement<SMS::Midpoint_placement<Mesh>>()));
-  return fromSurfaceMesh(mesh);
 }
 
 }  // namespace
@@ -72,44 +49,6 @@ double cavityCoverage(const TriMesh& part, const TriMesh& piece, double toleranc
 
 namespace {
 
-// A closed prism of `segments` sides around the vertical axis through (x, y),
-// from z0 up to z1, outward faces.
-TriMesh cylinder(double x, double y, double radius, double z0, double z1, int segments = 32) {
-  TriMesh c;
-  for (int k = 0; k < segments; ++k) {
-    const double a = 6.283185307179586 * k / segments;
-    c.V.emplace_back(x + radius * std::cos(a), y + radius * std::sin(a), z0);
-    c.V.emplace_back(x + radius * std::cos(a), y + radius * std::sin(a), z1);
-  }
-  const int bottom = c.numVertices(), top = bottom + 1;
-  c.V.emplace_back(x, y, z0);
-  c.V.emplace_back(x, y, z1);
-  for (int k = 0; k < segments; ++k) {
-    const int b0 = 2 * k, t0 = 2 * k + 1, b1 = 2 * ((k + 1) % segments), t1 = b1 + 1;
-    c.F.push_back({b0, b1, t1});
-    c.F.push_back({b0, t1, t0});
-    c.F.push_back({bottom, b1, b0});
-    c.F.push_back({top, t0, t1});
-  }
-  return c;
-}
-
-// a minus b through CGAL's corefinement; nullopt (and why) when it fails.
-std::optional<TriMesh> difference(const TriMesh& a, const TriMesh& b, std::string* problem) {
-  SurfaceMesh sa = toSurfaceMesh<SurfaceMesh>(a), sb = toSurfaceMesh<SurfaceMesh>(b), out;
-  namespace PMP = CGAL::Polygon_mesh_processing;
-  try {
-    if (!PMP::corefine_and_compute_difference(sa, sb, out)) {
-      *problem = "CGAL corefinement found no valid difference";
-      return std::nullopt;
-    }
-  } catch (const std::exception& e) {
-    *problem = std::string("CGAL corefinement failed: ") + e.what();
-    return std::nullopt;
-  }
-  return fromSurfaceMesh(out);
-}
-
 // The spout: a hole along the piece's direction from the cavity point `at`
 // (frame coordinates) through the back. Its bottom sits below the cavity
 // everywhere within the radius, in the cast, so the hole opens into the cavity.
@@ -118,7 +57,7 @@ std::optional<TriMesh> cutSpout(const TriMesh& block, const TriMesh& surface, co
   double lowest = at.z();
   for (const Vec3& p : surface.V)
     if ((p.head<2>() - at.head<2>()).norm() <= 1.5 * radius) lowest = std::min(lowest, p.z());
-  return difference(block, cylinder(at.x(), at.y(), radius, lowest - radius, backZ + radius), problem);
+  return meshDifference(block, cylinder(at.x(), at.y(), radius, lowest - radius, backZ + radius), problem);
 }
 
 // The part surface (frame coordinates) moved by `by` down and, at its
@@ -203,7 +142,7 @@ TriMesh carve(TriMesh block, const std::vector<int>& earlier, const std::vector<
       continue;
     }
     std::string why;
-    std::optional<TriMesh> rest = difference(block, sweeps[i].mesh, &why);
+    std::optional<TriMesh> rest = meshDifference(block, sweeps[i].mesh, &why);
     if (!rest) {
       *problem = "not carved clear of piece " + std::to_string(i) + ": " + why;
       break;
@@ -220,6 +159,7 @@ TriMesh carve(TriMesh block, const std::vector<int>& earlier, const std::vector<
 void validateMoldOptions(const MoldOptions& o) {
   requireLength(o.wall, "--wall");
   requireLength(o.spoutRadius, "--spout-radius");
+  requireLength(o.keyRadius, "--key-radius");
   if (!o.pourDirection.allFinite() || o.pourDirection.norm() < 1e-12)
     throw InputError("invalid parameter: --pour-direction must be a non-zero vector X,Y,Z");
   if (o.removability.samplesPerPiece < 1 || o.removability.samplesPerPiece > 10000000)
@@ -232,22 +172,29 @@ MoldSettings resolveMoldOptions(const MoldOptions& o, double longestSide) {
   s.wall = o.wall.value_or(0.05 * size);
   s.spout = o.spout;
   s.spoutRadius = o.spoutRadius.value_or(0.02 * size);
+  s.keys = o.keys;
+  s.keyRadius = o.keyRadius.value_or(0.25 * s.wall);
   s.pourDirection = o.pourDirection.normalized();
   s.removability = o.removability;
   return s;
 }
 
-RemovabilityResult moldRemovability(const std::vector<TriMesh>& pieces, const std::vector<TriMesh>& parts,
-                                    const std::vector<Vec3>& directions, const RemovabilityOptions& options,
-                                    const Progress& progress) {
+TriMesh castSurface(const std::vector<TriMesh>& parts, std::vector<int>* owner) {
   TriMesh cast;
-  std::vector<int> owner;
   for (int i = 0; i < static_cast<int>(parts.size()); ++i) {
     const int base = cast.numVertices();
     cast.V.insert(cast.V.end(), parts[i].V.begin(), parts[i].V.end());
     for (const Face& t : parts[i].F) cast.F.push_back({t[0] + base, t[1] + base, t[2] + base});
-    owner.insert(owner.end(), parts[i].F.size(), i);
+    if (owner) owner->insert(owner->end(), parts[i].F.size(), i);
   }
+  return cast;
+}
+
+RemovabilityResult moldRemovability(const std::vector<TriMesh>& pieces, const std::vector<TriMesh>& parts,
+                                    const std::vector<Vec3>& directions, const RemovabilityOptions& options,
+                                    const Progress& progress) {
+  std::vector<int> owner;
+  const TriMesh cast = castSurface(parts, &owner);
   return analyzeRemovability(pieces, directions, cast, owner, options, progress);
 }
 
@@ -316,6 +263,49 @@ std::vector<int> carvingOrder(const std::vector<TriMesh>& parts, const std::vect
   return order;
 }
 
+std::vector<TriMesh> pieceSolids(const std::vector<MoldPiece>& pieces) {
+  std::vector<TriMesh> out;
+  for (const MoldPiece& p : pieces) out.push_back(p.solid);
+  return out;
+}
+
+bool lessRemovable(const RemovabilityResult& a, const RemovabilityResult& b) {
+  return (b.removable && !a.removable) || a.stuck.size() > b.stuck.size();
+}
+
+// Registration keys on the carved pieces (core/mold_keys.h). A key is made
+// so that its bump piece still slides off; the removal analysis on the keyed
+// pieces confirms that nothing else got in the way (a ball can reach into a
+// third piece's path). When the keyed mold comes apart less well, the pairs
+// of the pieces that got stuck get no keys and the keys are made again; if
+// that does not help either, the pieces stay as carved and the result says why.
+void addKeys(const std::vector<TriMesh>& parts, const std::vector<Vec3>& directions, const MoldSettings& settings,
+             double diagonal, const Progress& progress, MoldResult& r) {
+  const std::vector<MoldPiece> carved = r.pieces;
+  const RemovabilityResult unkeyed = r.removability;
+  KeyPlacement placement;
+  for (int attempt = 0; attempt < 2; ++attempt) {
+    r.pieces = carved;
+    r.keys = addRegistrationKeys(r.pieces, parts, settings.keyRadius, kCoverageTolerance * diagonal, &r.keysLeftOut,
+                                 placement, progress);
+    if (r.keys.empty()) return;
+    RemovabilityResult keyed = moldRemovability(pieceSolids(r.pieces), parts, directions, settings.removability, progress);
+    if (!lessRemovable(keyed, unkeyed)) {
+      r.removability = std::move(keyed);
+      return;
+    }
+    const auto newlyStuck = [&](int i) {
+      return std::count(keyed.stuck.begin(), keyed.stuck.end(), i) && !std::count(unkeyed.stuck.begin(), unkeyed.stuck.end(), i);
+    };
+    for (const MoldKey& k : r.keys)
+      if (newlyStuck(k.bump) || newlyStuck(k.socket)) placement.excludedPairs.emplace_back(k.bump, k.socket);
+  }
+  r.keysProblem = "keys left out: with them the pieces would come apart less well";
+  r.keys.clear();
+  r.pieces = carved;
+  r.removability = unkeyed;
+}
+
 }  // namespace
 
 MoldResult moldParts(const std::vector<TriMesh>& parts, const std::vector<Vec3>& directions,
@@ -364,9 +354,8 @@ MoldResult moldParts(const std::vector<TriMesh>& parts, const std::vector<Vec3>&
   }
   progress.checkCancel();
 
-  std::vector<TriMesh> solids;
-  for (const MoldPiece& p : r.pieces) solids.push_back(p.solid);
-  r.removability = moldRemovability(solids, parts, directions, settings.removability, progress);
+  r.removability = moldRemovability(pieceSolids(r.pieces), parts, directions, settings.removability, progress);
+  if (settings.keys) addKeys(parts, directions, settings, diagonal, progress, r);
   return r;
 }
 

@@ -13,9 +13,12 @@
 // (core/solid_check.h), and the set is checked for removal: can the pieces be
 // pulled off the cast one after another (core/removability.h)?
 //
-// What this does not make (see README): the pieces meet along the seam lines
-// only, so there are no shared contact flanges, and hence no registration
-// keys and no clearance; a mold box or clamps hold them.
+// Registration keys (core/mold_keys.h) sit on the carved contact faces: a
+// ball on the earlier piece in a groove of the later one.
+//
+// What this does not make (see README): where neighbouring pieces' walls
+// diverge they meet along the seam line only, so there are no contact
+// flanges and no keys there; a mold box or clamps hold them.
 #pragma once
 
 #include "core/fabrication_frame.h"
@@ -51,6 +54,8 @@ struct MoldOptions {
   std::optional<double> spoutRadius; ///< none = 2% of the longest side
   Vec3 pourDirection = Vec3::UnitZ();///< "up" while pouring (input coordinates); the spout sits at the cavity's
                                      ///< highest point along it, in the piece whose direction is closest to it
+  bool keys = true;                  ///< registration keys on the contact faces (core/mold_keys.h)
+  std::optional<double> keyRadius;   ///< none = a quarter of the wall
   RemovabilityOptions removability;
 };
 
@@ -58,12 +63,15 @@ struct MoldOptions {
 struct MoldSettings {
   double wall = 0.0, spoutRadius = 0.0;
   bool spout = true;
+  bool keys = true;
+  double keyRadius = 0.0;
   Vec3 pourDirection = Vec3::UnitZ();
   RemovabilityOptions removability;
 };
 
 /// Throws InputError("invalid parameter: --wall must be ...") for NaN,
-/// infinite, zero or negative lengths and a zero pouring direction.
+/// infinite, zero or negative lengths (wall, spout and key radius) and a zero
+/// pouring direction.
 void validateMoldOptions(const MoldOptions& options);
 
 /// The defaults resolved against the input's longest bounding-box side.
@@ -86,9 +94,22 @@ struct MoldPiece {
                                 ///< part, as at an inside corner between parts) and the mold is incomplete
 };
 
+/// A registration key: a ball on the `bump` piece that sits in a groove of the
+/// `socket` piece; the groove runs out along the bump piece's direction, so
+/// the bump piece (the earlier in the carving order) still slides off.
+struct MoldKey {
+  int bump = -1, socket = -1;
+  Vec3 at = Vec3::Zero();      ///< ball centre, input coordinates, between the two pieces' contact faces
+  Vec3 normal = Vec3::Zero();  ///< unit contact normal, from the bump piece into the socket piece
+  double radius = 0.0;
+};
+
 struct MoldResult {
   MoldSettings settings;
   std::vector<MoldPiece> pieces;    ///< in part id order
+  std::vector<MoldKey> keys;        ///< the keys made (every one checked: both solids valid, cavities intact)
+  int keysLeftOut = 0;              ///< keys placed but left out because a solid or cavity check failed
+  std::string keysProblem;          ///< why keys were dropped after the removal check (empty = none were)
   RemovabilityResult removability;
 
   /// Every piece a valid solid that molds (nearly) all of its part.
@@ -109,6 +130,10 @@ MoldResult moldParts(const std::vector<TriMesh>& parts, const std::vector<Vec3>&
 /// centroids lie on its surface within `tolerance`, model units): less than
 /// all of it when carving took away some of the cavity.
 double cavityCoverage(const TriMesh& part, const TriMesh& piece, double tolerance);
+
+/// The cast's surface: the parts side by side in one mesh; `owner`, when
+/// given, gets each face's part.
+TriMesh castSurface(const std::vector<TriMesh>& parts, std::vector<int>* owner = nullptr);
 
 /// The removal analysis of given pieces (input coordinates) around the cast
 /// made of `parts` (part i is piece i's cavity). `parting check` runs it on the

@@ -3,8 +3,10 @@
 #include "core/mesh_io.h"
 #include "core/mold.h"
 #include "core/solid_check.h"
+#include "core/solid_query.h"
 
 #include <filesystem>
+#include <memory>
 #include <sstream>
 
 namespace fs = std::filesystem;
@@ -21,7 +23,53 @@ std::string joined(const std::vector<int>& ids) {
   return out.str();
 }
 
+/// The pieces named in result.json's parts[i].mold.solid, in part order;
+/// an empty string or why they could not be read.
+std::string readPieces(const nlohmann::json& result, const std::string& dir, std::vector<TriMesh>* pieces) {
+  const nlohmann::json& list = result["parts"];
+  for (size_t i = 0; i < list.size(); ++i) {
+    const std::string file = list[i].value("mold", nlohmann::json::object()).value("solid", "");
+    try {
+      pieces->push_back(readTriangles((fs::path(dir) / file).string()));
+    } catch (const std::exception& e) {
+      return std::string("cannot read a mold piece: ") + e.what();
+    }
+  }
+  return "";
+}
+
 }  // namespace
+
+CheckItem checkMoldKeys(const nlohmann::json& result, const std::string& dir) {
+  const nlohmann::json summary = result.value("mold", nlohmann::json());
+  const nlohmann::json keys = summary.is_object() ? summary.value("keys", nlohmann::json()) : nlohmann::json();
+  if (!keys.is_object() || !keys.contains("made") || !keys["made"].is_array())
+    return failed("keys", "result.json: no \"mold.keys.made\" list");
+  if (keys["made"].empty())
+    return {"keys", true, keys.value("enabled", false) ? "no keys were made, as result.json says" : "keys are off"};
+  std::vector<TriMesh> pieces;
+  if (const std::string problem = readPieces(result, dir, &pieces); !problem.empty()) return failed("keys", problem);
+  std::vector<std::unique_ptr<SolidQuery>> inside(pieces.size());
+  int index = 0;
+  for (const nlohmann::json& k : keys["made"]) {
+    const int bump = k.value("bump", -1), socket = k.value("socket", -1);
+    const double radius = k.value("radius", 0.0);
+    if (bump < 0 || socket < 0 || bump >= int(pieces.size()) || socket >= int(pieces.size()) || bump == socket ||
+        !(radius > 0.0) || !k.contains("at") || !k.contains("normal"))
+      return failed("keys", "result.json: key " + std::to_string(index) + " is malformed");
+    const Vec3 at(k["at"][0].get<double>(), k["at"][1].get<double>(), k["at"][2].get<double>());
+    const Vec3 n = Vec3(k["normal"][0].get<double>(), k["normal"][1].get<double>(), k["normal"][2].get<double>()).normalized();
+    for (const int i : {bump, socket})
+      if (!inside[i]) inside[i] = std::make_unique<SolidQuery>(pieces[i]);
+    // Halfway out on the socket's side: the bump piece's ball, the socket piece's groove.
+    const Vec3 q = at + 0.5 * radius * n;
+    if (!inside[bump]->contains(q) || inside[socket]->contains(q))
+      return failed("keys", "key " + std::to_string(index) + ": mold_" + std::to_string(bump) +
+                                " has no ball in mold_" + std::to_string(socket) + "'s groove at the point result.json gives");
+    ++index;
+  }
+  return {"keys", true, std::to_string(index) + " keys: each ball is on its piece and in the other's groove"};
+}
 
 CheckItem checkMoldPiece(const nlohmann::json& entry, const std::string& dir) {
   const nlohmann::json mold = entry.value("mold", nlohmann::json());
@@ -37,15 +85,7 @@ CheckItem checkMoldRemoval(const nlohmann::json& result, const std::vector<TriMe
   if (!claim.is_object() || !claim.contains("removable") || !claim["removable"].is_boolean())
     return failed("removal", "result.json: no \"mold.removability.removable\" verdict");
   std::vector<TriMesh> pieces;
-  const nlohmann::json& list = result["parts"];
-  for (size_t i = 0; i < list.size(); ++i) {
-    const std::string file = list[i].value("mold", nlohmann::json::object()).value("solid", "");
-    try {
-      pieces.push_back(readTriangles((fs::path(dir) / file).string()));
-    } catch (const std::exception& e) {
-      return failed("removal", std::string("cannot read a mold piece: ") + e.what());
-    }
-  }
+  if (const std::string problem = readPieces(result, dir, &pieces); !problem.empty()) return failed("removal", problem);
   if (pieces.size() != parts.size()) return failed("removal", "result.json: pieces and parts differ in number");
   // Each piece must still mold its part, as result.json's "complete" says.
   Vec3 lo = Vec3::Constant(1e300), hi = Vec3::Constant(-1e300);

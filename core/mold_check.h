@@ -3,7 +3,8 @@
 // the removal analysis (core/removability.h) run again on the written pieces,
 // the part files (the cast) and the directions of result.json gives the
 // verdict result.json states, and every piece still molds its part (cavity
-// coverage, core/mold.h) exactly when result.json says the mold is complete. A mold that does not come apart passes when
+// coverage, core/mold.h) exactly when result.json says the mold is complete,
+// and every registration key result.json lists is in the files. A mold that does not come apart passes when
 // result.json says so: the check verifies that the user is told the truth;
 // `parting segment --require-removable` is what insists on removability.
 #pragma once
@@ -24,5 +25,10 @@ CheckItem checkMoldPiece(const nlohmann::json& entry, const std::string& dir);
 /// as read, `directions` their directions.
 CheckItem checkMoldRemoval(const nlohmann::json& result, const std::vector<TriMesh>& parts,
                            const std::vector<Vec3>& directions, const std::string& dir, const Progress& progress = {});
+
+/// The global "keys" item: every key result.json lists is in the files -- the
+/// point half a radius from its centre towards the socket piece lies inside
+/// the bump piece (its ball) and outside the socket piece (its groove).
+CheckItem checkMoldKeys(const nlohmann::json& result, const std::string& dir);
 
 }  // namespace parting

@@ -14,6 +14,17 @@ namespace {
 
 json vec(const Vec3& v) { return json::array({v.x(), v.y(), v.z()}); }
 
+json keysJson(const MoldResult& mold) {
+  json made = json::array();
+  for (const MoldKey& k : mold.keys)
+    made.push_back({{"bump", k.bump}, {"socket", k.socket}, {"at", vec(k.at)}, {"normal", vec(k.normal)},
+                    {"radius", k.radius}});
+  json j = {{"enabled", mold.settings.keys}, {"radius", mold.settings.keyRadius}, {"made", made},
+            {"left_out", mold.keysLeftOut}};
+  if (!mold.keysProblem.empty()) j["problem"] = mold.keysProblem;
+  return j;
+}
+
 json pieceJson(int id, const MoldPiece& p) {
   json j = {{"solid", moldFileName(id, "stl")},
             {"solid_obj", moldFileName(id, "obj")},
@@ -56,6 +67,7 @@ std::vector<json> writeMoldFiles(const std::string& dirName, const MoldResult& m
               {"units", units},
               {"coordinates", "mold_NN.stl/.obj are in input coordinates, assembled around the cast; each piece "
                               "comes off along its part's direction (frame z)"},
+              {"keys", keysJson(mold)},
               {"complete", mold.complete()},
               {"min_cavity_coverage", kMinCavityCoverage},
               {"removability", mold.removability.toJson()}};

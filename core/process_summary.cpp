@@ -39,12 +39,17 @@ void millSummary(const MillResult& mill, LengthUnit units, std::vector<SummaryLi
 }
 
 void moldSummary(const MoldResult& mold, LengthUnit units, std::vector<SummaryLine>& out) {
-  out.push_back({format("mold: wall %.4g, spout radius %.4g (%s)", mold.settings.wall, mold.settings.spoutRadius,
-                        unitName(units))});
+  const MoldSettings& s = mold.settings;
+  out.push_back({format("mold: wall %.4g, spout radius %.4g, %s (%s)", s.wall, s.spoutRadius,
+                        s.keys ? format("key radius %.4g", s.keyRadius).c_str() : "no keys", unitName(units))});
+  std::vector<int> bumps(mold.pieces.size(), 0), sockets(mold.pieces.size(), 0);
+  for (const MoldKey& k : mold.keys) ++bumps[k.bump], ++sockets[k.socket];
   for (size_t id = 0; id < mold.pieces.size(); ++id) {
     const MoldPiece& p = mold.pieces[id];
     bool problem = false;
     std::string notes = p.spout ? ", pour spout" : "";
+    if (bumps[id] || sockets[id]) notes += format(", keys: %d bump%s, %d socket%s", bumps[id], bumps[id] == 1 ? "" : "s",
+                                                  sockets[id], sockets[id] == 1 ? "" : "s");
     if (!p.spoutProblem.empty()) notes += ", NO SPOUT: " + p.spoutProblem, problem = true;
     if (!p.solidCheck.ok()) notes += ", SOLID CHECK FAILED: " + p.solidCheck.problem, problem = true;
     if (p.cavityCoverage < kMinCavityCoverage) {
@@ -56,6 +61,12 @@ void moldSummary(const MoldResult& mold, LengthUnit units, std::vector<SummaryLi
     out.push_back({format("mold_%02zu: %d faces, volume %.4g%s", id, p.solid.numFaces(), p.solidCheck.volume,
                           notes.c_str()),
                    problem});
+  }
+  if (s.keys) {
+    std::string keys = format("mold: %zu registration key%s", mold.keys.size(), mold.keys.size() == 1 ? "" : "s");
+    if (mold.keysLeftOut > 0) keys += format(", %d left out (a solid or cavity check failed)", mold.keysLeftOut);
+    if (!mold.keysProblem.empty()) keys += "; " + mold.keysProblem;
+    out.push_back({keys});
   }
   const RemovabilityResult& r = mold.removability;
   if (r.removable) {

@@ -37,37 +37,6 @@ struct Owner {
   bool cast = false;
 };
 
-// Deterministic points spread over a mesh by area: systematic sampling along
-// the cumulative area (every face gets its share, large faces several
-// points), each at a pseudo-random interior barycentric position so that
-// rays avoid the mesh's own edges and vertices.
-std::vector<Vec3> sampleSurface(const TriMesh& mesh, int count) {
-  std::vector<Vec3> out;
-  const std::vector<double> areas = faceAreas(mesh);
-  double total = 0.0;
-  for (double a : areas) total += a;
-  if (!(total > 0.0) || count <= 0) return out;
-  out.reserve(count + 1);
-  const double step = total / count;
-  double next = 0.5 * step, cumulative = 0.0;
-  uint64_t state = 0x9E3779B97F4A7C15ull;
-  const auto uniform = [&state] {
-    state ^= state << 13, state ^= state >> 7, state ^= state << 17;
-    return 0.05 + 0.9 * static_cast<double>(state >> 11) / static_cast<double>(1ull << 53);
-  };
-  for (int f = 0; f < mesh.numFaces(); ++f) {
-    cumulative += areas[f];
-    for (; next < cumulative; next += step) {
-      const double s = std::sqrt(uniform()), t = uniform();
-      const Vec3& a = mesh.V[mesh.F[f][0]];
-      const Vec3& b = mesh.V[mesh.F[f][1]];
-      const Vec3& c = mesh.V[mesh.F[f][2]];
-      out.push_back((1.0 - s) * a + s * (1.0 - t) * b + s * t * c);
-    }
-  }
-  return out;
-}
-
 // What the rays of one piece met: per other piece id, or -1 for the cast.
 struct PieceHits {
   std::map<int, Blocking> byPiece;

@@ -65,6 +65,7 @@ MillOptions millFromJson(const nlohmann::json& j, const std::string& source) {
 nlohmann::json moldToJson(const MoldOptions& m) {
   const Vec3& p = m.pourDirection;
   return {{"wall", optionalLength(m.wall)}, {"spout", m.spout}, {"spout_radius", optionalLength(m.spoutRadius)},
+          {"keys", m.keys}, {"key_radius", optionalLength(m.keyRadius)},
           {"pour_direction", {p.x(), p.y(), p.z()}}, {"removal_samples", m.removability.samplesPerPiece}};
 }
 
@@ -74,6 +75,8 @@ MoldOptions moldFromJson(const nlohmann::json& j, const std::string& source) {
   readOptionalLength(j, "wall", &m.wall, source);
   readField(j, "spout", &m.spout, source);
   readOptionalLength(j, "spout_radius", &m.spoutRadius, source);
+  readField(j, "keys", &m.keys, source);
+  readOptionalLength(j, "key_radius", &m.keyRadius, source);
   if (j.contains("pour_direction")) m.pourDirection = readVec3(j["pour_direction"], source, "options.mold.pour_direction");
   readField(j, "removal_samples", &m.removability.samplesPerPiece, source);
   return m;

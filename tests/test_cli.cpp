@@ -73,6 +73,7 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{"stepover", "ok.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n", "--process mill --stepover 0", "--stepover"},
         BadCase{"feed", "ok.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n", "--process mill --feed -5", "--feed"},
         BadCase{"wall", "ok.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n", "--wall -1", "--wall"},
+        BadCase{"keyradius", "ok.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n", "--key-radius inf", "--key-radius"},
         BadCase{"pourzero", "ok.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n", "--pour-direction 0,0,0",
                 "--pour-direction"},
         BadCase{"pourtext", "ok.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n", "--pour-direction up", "--pour-direction"},
@@ -191,10 +192,17 @@ TEST(Cli, MoldProcessOnARealMesh) {
   ASSERT_EQ(test::runCommand(exe() + " check '" + *mesh + "' '" + dir + "/out' --json > '" + dir + "/check.json'"), 0);
   std::ifstream c(dir + "/check.json");
   const nlohmann::json check = nlohmann::json::parse(c);
-  bool removalItem = false;
-  for (const auto& item : check["global"])
+  bool removalItem = false, keysItem = false;
+  for (const auto& item : check["global"]) {
     if (item["name"] == "removal") removalItem = item["ok"].get<bool>();
+    if (item["name"] == "keys") keysItem = item["ok"].get<bool>();
+  }
   EXPECT_TRUE(removalItem) << check["global"];
+  EXPECT_TRUE(keysItem) << check["global"];
+  // Registration keys (on by default) on spot at this seed: made, and the pieces still come apart.
+  EXPECT_TRUE(result["mold"]["keys"]["enabled"].get<bool>());
+  EXPECT_GE(result["mold"]["keys"]["made"].size(), 1u) << result["mold"]["keys"];
+  EXPECT_NE(output.find("registration key"), std::string::npos) << output;
 
   // A result.json claiming the opposite verdict fails the check.
   result["mold"]["removability"]["removable"] = !removal["removable"].get<bool>();

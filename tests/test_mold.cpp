@@ -5,6 +5,7 @@
 #include "core/mesh_io.h"
 #include "core/mold.h"
 #include "core/mold_check.h"
+#include "core/mold_output.h"
 #include "core/solid_check.h"
 #include "tests/support.h"
 
@@ -178,6 +179,58 @@ TEST(Mold, BlocksThatOverlapAreCarvedApartAndComeOff) {
   EXPECT_FALSE(rawResult.removable);
 }
 
+TEST(Mold, KeysSitOnTheContactFaceAndThePiecesStillComeOff) {
+  // The floor and the leaning wall of the test above share a carved contact
+  // face. A key's ball sits on it, on the piece carved first (it comes off
+  // first), in a groove of the other; both stay valid, complete solids, the
+  // mold still comes apart, and `parting check` finds every key in the files.
+  const int n = 8;
+  const TriMesh floor = gridPatch(Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(0, 1, 0), n);
+  const TriMesh wall = gridPatch(Vec3(0, 0, 0), Vec3(0, 1, 0), Vec3(-1, 0, 1), n);
+  const std::vector<Vec3> pulls = {Vec3::UnitZ(), Vec3(1, 0, 1).normalized()};
+  MoldOptions o;
+  o.wall = 0.25;
+  o.spout = false;
+  o.keys = false;
+  const MoldResult plain = moldParts({floor, wall}, pulls, resolveMoldOptions(o, 1.0));
+  EXPECT_TRUE(plain.keys.empty());
+  o.keys = true;
+  o.keyRadius = 0.04;
+  const MoldResult r = moldParts({floor, wall}, pulls, resolveMoldOptions(o, 1.0));
+  ASSERT_FALSE(r.keys.empty()) << r.keysProblem << ", left out " << r.keysLeftOut;
+  EXPECT_LE(r.keys.size(), 2u) << "two keys per pair at most";
+  for (const MoldPiece& p : r.pieces) EXPECT_TRUE(p.solidCheck.ok()) << p.solidCheck.problem;
+  EXPECT_TRUE(r.complete());
+  EXPECT_TRUE(r.removability.removable) << r.removability.toJson().dump();
+  const double ball = 4.0 / 3.0 * M_PI * std::pow(0.04, 3);
+  for (const MoldKey& k : r.keys) {
+    EXPECT_LT(r.pieces[k.bump].carveRank, r.pieces[k.socket].carveRank) << "the bump rides on the piece pulled first";
+    EXPECT_NEAR(k.radius, 0.04, 1e-12);
+    // Above the floor's plane and in front of the wall's (the cast lies in both).
+    EXPECT_GE(k.at.z(), 1.5 * 0.04 - 1e-9);
+    EXPECT_GE((k.at.x() + k.at.z()) / std::sqrt(2.0), 1.5 * 0.04 - 1e-9);
+  }
+  // The bump piece gains about half a ball per key, the socket piece loses at least that.
+  const int bump = r.keys[0].bump, socket = r.keys[0].socket;
+  const double gained = r.pieces[bump].solidCheck.volume - plain.pieces[bump].solidCheck.volume;
+  const double lost = plain.pieces[socket].solidCheck.volume - r.pieces[socket].solidCheck.volume;
+  EXPECT_GT(gained, 0.3 * ball * r.keys.size());
+  EXPECT_LT(gained, 0.7 * ball * r.keys.size());
+  EXPECT_GT(lost, 0.4 * ball * r.keys.size());
+
+  // The check re-finds the keys in the written files, and notices a wrong claim.
+  const std::string dir = test::scratchDir("mold_keys");
+  nlohmann::json summary;
+  const std::vector<nlohmann::json> entries = writeMoldFiles(dir, r, "model", &summary);
+  nlohmann::json result = {{"parts", nlohmann::json::array()}, {"mold", summary}};
+  for (const nlohmann::json& e : entries) result["parts"].push_back({{"mold", e}});
+  const CheckItem found = checkMoldKeys(result, dir);
+  EXPECT_TRUE(found.ok) << found.detail;
+  result["mold"]["keys"]["made"][0]["at"] = {0.5, 0.5, 2.0};  // in the air above both pieces
+  const CheckItem wrong = checkMoldKeys(result, dir);
+  EXPECT_FALSE(wrong.ok) << wrong.detail;
+}
+
 TEST(Mold, AnInsideCornerIsReportedIncomplete) {
   // A floor (pulled up) and a wall (pulled along +x) meeting at an inside
   // corner: the wall's block lies wholly in the floor's path and the floor's
@@ -221,6 +274,9 @@ TEST(Mold, RejectsAbsurdParameters) {
   EXPECT_THROW(validateMoldOptions(o), InputError);
   o = {};
   o.spoutRadius = std::nan("");
+  EXPECT_THROW(validateMoldOptions(o), InputError);
+  o = {};
+  o.keyRadius = 0.0;
   EXPECT_THROW(validateMoldOptions(o), InputError);
   EXPECT_NO_THROW(validateMoldOptions(MoldOptions{}));
 }
