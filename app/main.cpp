@@ -58,10 +58,11 @@ void addPipelineOptions(CLI::App* cmd, PipelineOptions& o, std::string& buildVol
 // option not given keeps its default rule (core/mill.h, core/mold.h).
 struct ProcessFlags {
   std::string process = "mold", units = "model", pourDirection;
-  double toolRadius = 0.0, stepover = 0.0, wall = 0.0, spoutRadius = 0.0, keyRadius = 0.0, baseTolerance = 0.0;
-  bool noSpout = false, noKeys = false;
+  double toolRadius = 0.0, stepover = 0.0, wall = 0.0, spoutRadius = 0.0, keyRadius = 0.0, ventRadius = 0.0,
+         baseTolerance = 0.0;
+  bool noSpout = false, noKeys = false, noVents = false;
   CLI::Option *toolRadiusOpt = nullptr, *stepoverOpt = nullptr, *wallOpt = nullptr, *spoutRadiusOpt = nullptr,
-              *keyRadiusOpt = nullptr, *baseToleranceOpt = nullptr;
+              *keyRadiusOpt = nullptr, *ventRadiusOpt = nullptr, *baseToleranceOpt = nullptr;
 };
 
 void addProcessOptions(CLI::App* cmd, PipelineOptions& o, ProcessFlags& f) {
@@ -84,6 +85,9 @@ void addProcessOptions(CLI::App* cmd, PipelineOptions& o, ProcessFlags& f) {
   f.keyRadiusOpt = cmd->add_option("--key-radius", f.keyRadius,
                                    "mold: radius of the registration keys' balls, model units (default wall / 4)");
   cmd->add_flag("--no-keys", f.noKeys, "mold: make no registration keys");
+  f.ventRadiusOpt = cmd->add_option("--vent-radius", f.ventRadius,
+                                    "mold: radius of the vent holes at air pockets, model units (default spout radius / 3)");
+  cmd->add_flag("--no-vents", f.noVents, "mold: cut no vents");
   cmd->add_option("--pour-direction", f.pourDirection, "mold: X,Y,Z pointing up while pouring (default 0,0,1)");
   cmd->add_option("--overhang-angle", o.print.overhangAngle,
                   "print: degrees past vertical a surface may lean out unsupported (Eq. 17)")
@@ -115,6 +119,8 @@ int finishProcessOptions(PipelineOptions& o, const ProcessFlags& f) {
   if (f.noSpout) o.mold.spout = false;
   if (f.keyRadiusOpt->count()) o.mold.keyRadius = f.keyRadius;
   if (f.noKeys) o.mold.keys = false;
+  if (f.ventRadiusOpt->count()) o.mold.ventRadius = f.ventRadius;
+  if (f.noVents) o.mold.vents = false;
   if (f.baseToleranceOpt->count()) o.print.baseTolerance = f.baseTolerance;
   if (!f.pourDirection.empty()) {
     const std::optional<Vec3> d = parseTriple(f.pourDirection);

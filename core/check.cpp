@@ -871,6 +871,7 @@ CheckReport checkOutputDirectory(const std::string& inputPath, const std::string
     report.global.push_back(allReadable ? checkMoldRemoval(*result, meshes, directions, outDir, progress)
                                         : skippedItem("removal", "needs every part file"));
     report.global.push_back(checkMoldKeys(*result, outDir));
+    report.global.push_back(checkMoldVents(*result, outDir));
   }
   if (distance >= 0.0)
     report.global.push_back(deviationItem(distance, boundingBoxDiagonal(input->mesh), options, &report.hausdorff));

@@ -6,6 +6,7 @@
 #include "core/mesh_boolean.h"
 #include "core/mesh_io.h"
 #include "core/mold_keys.h"
+#include "core/mold_vents.h"
 
 #include <CGAL/AABB_traits.h>
 #include <CGAL/AABB_tree.h>
@@ -15,6 +16,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 namespace parting {
 
@@ -49,10 +51,10 @@ double cavityCoverage(const TriMesh& part, const TriMesh& piece, double toleranc
 
 namespace {
 
-// The spout: a hole along the piece's direction from the cavity point `at`
-// (frame coordinates) through the back. Its bottom sits below the cavity
-// everywhere within the radius, in the cast, so the hole opens into the cavity.
-std::optional<TriMesh> cutSpout(const TriMesh& block, const TriMesh& surface, const Vec3& at, double radius,
+// The spout or a vent: a hole along the piece's direction from the cavity
+// point `at` (frame coordinates) through the back. Its bottom sits below the
+// cavity everywhere within the radius, in the cast, so the hole opens into the cavity.
+std::optional<TriMesh> cutHole(const TriMesh& block, const TriMesh& surface, const Vec3& at, double radius,
                                 double backZ, std::string* problem) {
   double lowest = at.z();
   for (const Vec3& p : surface.V)
@@ -160,6 +162,7 @@ void validateMoldOptions(const MoldOptions& o) {
   requireLength(o.wall, "--wall");
   requireLength(o.spoutRadius, "--spout-radius");
   requireLength(o.keyRadius, "--key-radius");
+  requireLength(o.ventRadius, "--vent-radius");
   if (!o.pourDirection.allFinite() || o.pourDirection.norm() < 1e-12)
     throw InputError("invalid parameter: --pour-direction must be a non-zero vector X,Y,Z");
   if (o.removability.samplesPerPiece < 1 || o.removability.samplesPerPiece > 10000000)
@@ -174,6 +177,9 @@ MoldSettings resolveMoldOptions(const MoldOptions& o, double longestSide) {
   s.spoutRadius = o.spoutRadius.value_or(0.02 * size);
   s.keys = o.keys;
   s.keyRadius = o.keyRadius.value_or(0.25 * s.wall);
+  s.vents = o.vents;
+  s.ventRadius = o.ventRadius.value_or(s.spoutRadius / 3.0);
+  s.ventDepth = 0.005 * size;
   s.pourDirection = o.pourDirection.normalized();
   s.removability = o.removability;
   return s;
@@ -200,20 +206,58 @@ RemovabilityResult moldRemovability(const std::vector<TriMesh>& pieces, const st
 
 namespace {
 
-// The block over each part (input coordinates, the spout cut into the one
-// over the cast's highest point along the pouring direction); fills each
-// piece's frame, back height and problems, and the blocks' bounding box.
-std::vector<TriMesh> buildBlocks(const std::vector<TriMesh>& parts, const std::vector<Vec3>& directions,
-                                 const MoldSettings& settings, const Progress& progress, MoldResult& r,
-                                 std::vector<TriMesh>& surfaces, Vec3& lo, Vec3& hi) {
-  const int count = static_cast<int>(parts.size());
+// A vent only helps where its hole rises: its piece's direction within 60
+// degrees of the pouring direction.
+constexpr double kVentMinRise = 0.5;
+
+// The holes of one piece: the spout's and the vents' cavity points.
+struct Holes {
+  bool spout = false;
+  Vec3 spoutAt = Vec3::Zero();
+  std::vector<Vec3> vents;
+};
+
+// The spout at the cast's highest point along the pouring direction, in
+// that point's part; a vent at every other air pocket, in the part meeting
+// it whose direction rises most (none, and why, where no part's does).
+std::vector<Holes> planHoles(const std::vector<TriMesh>& parts, const std::vector<Vec3>& directions,
+                             const MoldSettings& settings, MoldResult& r) {
+  std::vector<Holes> holes(parts.size());
+  const Vec3& up = settings.pourDirection;
   int spoutPart = -1;
   Vec3 spoutAt = Vec3::Zero();
   double highest = -1e300;
   if (settings.spout)
-    for (int i = 0; i < count; ++i)
+    for (size_t i = 0; i < parts.size(); ++i)
       for (const Vec3& p : parts[i].V)
-        if (settings.pourDirection.dot(p) > highest) highest = settings.pourDirection.dot(p), spoutPart = i, spoutAt = p;
+        if (up.dot(p) > highest) highest = up.dot(p), spoutPart = static_cast<int>(i), spoutAt = p;
+  if (spoutPart >= 0) holes[spoutPart].spout = true, holes[spoutPart].spoutAt = spoutAt;
+  if (!settings.vents) return holes;
+  for (const AirPocket& pocket : airPockets(parts, up, settings.ventDepth)) {
+    if (spoutPart >= 0 && (pocket.at - spoutAt).norm() <= settings.spoutRadius) continue;  // the spout vents it
+    int best = -1;
+    for (const int i : pocket.parts)
+      if (best < 0 || directions[i].dot(up) > directions[best].dot(up)) best = i;
+    if (best < 0 || directions[best].dot(up) < kVentMinRise) {
+      char why[96];
+      std::snprintf(why, sizeof why, "no piece there opens upwards (best d.up = %.2f)",
+                    best < 0 ? 0.0 : directions[best].dot(up));
+      r.unvented.push_back({pocket.at, why});
+      continue;
+    }
+    holes[best].vents.push_back(pocket.at);
+  }
+  return holes;
+}
+
+// The block over each part (input coordinates) with its spout and vent holes;
+// fills each piece's frame, back height and problems, and the blocks'
+// bounding box.
+std::vector<TriMesh> buildBlocks(const std::vector<TriMesh>& parts, const std::vector<Vec3>& directions,
+                                 const MoldSettings& settings, const Progress& progress, MoldResult& r,
+                                 std::vector<TriMesh>& surfaces, Vec3& lo, Vec3& hi) {
+  const int count = static_cast<int>(parts.size());
+  const std::vector<Holes> holes = planHoles(parts, directions, settings, r);
   std::vector<TriMesh> blocks(count);
   surfaces.assign(count, {});
   lo = Vec3::Constant(1e300), hi = Vec3::Constant(-1e300);
@@ -227,14 +271,26 @@ std::vector<TriMesh> buildBlocks(const std::vector<TriMesh>& parts, const std::v
     // CGAL's corefinement needs valid solids (it may crash on degenerate faces).
     const SolidReport valid = checkSolid(block);
     if (!valid.ok()) piece.carveProblem = "block is not a valid solid (" + valid.problem + "), not cut";
-    if (i == spoutPart && !valid.ok()) piece.spoutProblem = piece.carveProblem;
-    if (i == spoutPart && valid.ok()) {
-      piece.spoutAt = spoutAt;
-      if (auto cut = cutSpout(block, surfaces[i], piece.frame.toFrame(spoutAt), settings.spoutRadius,
-                              piece.backHeight, &piece.spoutProblem)) {
+    if (holes[i].spout) {
+      piece.spoutAt = holes[i].spoutAt;
+      if (!valid.ok()) {
+        piece.spoutProblem = piece.carveProblem;
+      } else if (auto cut = cutHole(block, surfaces[i], piece.frame.toFrame(piece.spoutAt), settings.spoutRadius,
+                                    piece.backHeight, &piece.spoutProblem)) {
         block = std::move(*cut);
         piece.spout = true;
       }
+    }
+    for (const Vec3& at : holes[i].vents) {
+      std::string why = piece.carveProblem;
+      std::optional<TriMesh> cut;
+      if (why.empty()) cut = cutHole(block, surfaces[i], piece.frame.toFrame(at), settings.ventRadius, piece.backHeight, &why);
+      if (!cut) {
+        r.unvented.push_back({at, "the vent hole could not be cut: " + why});
+        continue;
+      }
+      block = std::move(*cut);
+      piece.vents.push_back(at);
     }
     for (Vec3& p : block.V) p = piece.frame.toInput(p), lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
     blocks[i] = std::move(block);

@@ -13,8 +13,10 @@
 // (core/solid_check.h), and the set is checked for removal: can the pieces be
 // pulled off the cast one after another (core/removability.h)?
 //
-// Registration keys (core/mold_keys.h) sit on the carved contact faces: a
-// ball on the earlier piece in a groove of the later one.
+// Every other air pocket of the cavity along the pouring direction gets a
+// vent: a thin hole the same way (core/mold_vents.h). Registration keys
+// (core/mold_keys.h) sit on the carved contact faces: a ball on the earlier
+// piece in a groove of the later one.
 //
 // What this does not make (see README): where neighbouring pieces' walls
 // diverge they meet along the seam line only, so there are no contact
@@ -56,6 +58,8 @@ struct MoldOptions {
                                      ///< highest point along it, in the piece whose direction is closest to it
   bool keys = true;                  ///< registration keys on the contact faces (core/mold_keys.h)
   std::optional<double> keyRadius;   ///< none = a quarter of the wall
+  bool vents = true;                 ///< a vent hole at every air pocket but the spout's (core/mold_vents.h)
+  std::optional<double> ventRadius;  ///< none = a third of the spout radius
   RemovabilityOptions removability;
 };
 
@@ -65,12 +69,15 @@ struct MoldSettings {
   bool spout = true;
   bool keys = true;
   double keyRadius = 0.0;
+  bool vents = true;
+  double ventRadius = 0.0;
+  double ventDepth = 0.0;            ///< an air pocket is at least this deep (0.5% of the longest side)
   Vec3 pourDirection = Vec3::UnitZ();
   RemovabilityOptions removability;
 };
 
 /// Throws InputError("invalid parameter: --wall must be ...") for NaN,
-/// infinite, zero or negative lengths (wall, spout and key radius) and a zero
+/// infinite, zero or negative lengths (wall, spout, key and vent radius) and a zero
 /// pouring direction.
 void validateMoldOptions(const MoldOptions& options);
 
@@ -85,6 +92,7 @@ struct MoldPiece {
   bool spout = false;       ///< this piece carries the pour spout
   Vec3 spoutAt = Vec3::Zero();  ///< input coordinates of the cavity point the spout opens at
   std::string spoutProblem; ///< why no spout was cut here although one was asked for (empty = fine)
+  std::vector<Vec3> vents;  ///< input coordinates of the air pockets a vent hole opens at in this piece
   int carveRank = 0;        ///< position in the carving order (largest cavity first): the piece lost what the
                             ///< pieces of lower rank sweep through when pulled
   std::string carveProblem; ///< why a carving step failed (empty = fine); the piece then still overlaps
@@ -104,8 +112,15 @@ struct MoldKey {
   double radius = 0.0;
 };
 
+/// An air pocket (core/mold_vents.h) left without a vent, and why.
+struct UnventedPocket {
+  Vec3 at = Vec3::Zero();
+  std::string why;
+};
+
 struct MoldResult {
   MoldSettings settings;
+  std::vector<UnventedPocket> unvented;  ///< air pockets no vent opens (empty when every pocket is vented)
   std::vector<MoldPiece> pieces;    ///< in part id order
   std::vector<MoldKey> keys;        ///< the keys made (every one checked: both solids valid, cavities intact)
   int keysLeftOut = 0;              ///< keys placed but left out because a solid or cavity check failed

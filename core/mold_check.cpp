@@ -71,6 +71,41 @@ CheckItem checkMoldKeys(const nlohmann::json& result, const std::string& dir) {
   return {"keys", true, std::to_string(index) + " keys: each ball is on its piece and in the other's groove"};
 }
 
+CheckItem checkMoldVents(const nlohmann::json& result, const std::string& dir) {
+  const nlohmann::json summary = result.value("mold", nlohmann::json());
+  const double wall = summary.is_object() ? summary.value("wall", 0.0) : 0.0;
+  const nlohmann::json& list = result["parts"];
+  int vents = 0;
+  for (size_t i = 0; i < list.size(); ++i) {
+    const nlohmann::json mold = list[i].value("mold", nlohmann::json::object());
+    const nlohmann::json holes = mold.value("vents", nlohmann::json::array());
+    if (holes.empty()) continue;
+    if (!(wall > 0.0) || !mold.contains("frame")) return failed("vents", "result.json: vents without a wall or frame");
+    const nlohmann::json& z = mold["frame"]["z"];
+    const Vec3 d = Vec3(z[0].get<double>(), z[1].get<double>(), z[2].get<double>()).normalized();
+    TriMesh piece;
+    try {
+      piece = readTriangles((fs::path(dir) / mold.value("solid", "")).string());
+    } catch (const std::exception& e) {
+      return failed("vents", std::string("cannot read a mold piece: ") + e.what());
+    }
+    const SolidQuery query(piece);
+    for (const nlohmann::json& v : holes) {
+      // Half a wall above the pocket along the piece's direction: inside the hole, not in material.
+      const Vec3 at(v[0].get<double>(), v[1].get<double>(), v[2].get<double>());
+      if (query.contains(at + 0.5 * wall * d))
+        return failed("vents", "mold_" + std::to_string(i) + " has material where result.json puts a vent, above (" +
+                                   std::to_string(at.x()) + ", " + std::to_string(at.y()) + ", " + std::to_string(at.z()) + ")");
+      ++vents;
+    }
+  }
+  const size_t unvented = summary.is_object() ? summary.value("vents", nlohmann::json::object())
+                                                    .value("unvented", nlohmann::json::array()).size()
+                                              : 0;
+  return {"vents", true, std::to_string(vents) + " vents open where result.json says" +
+                             (unvented ? "; " + std::to_string(unvented) + " air pockets unvented, as it says" : "")};
+}
+
 CheckItem checkMoldPiece(const nlohmann::json& entry, const std::string& dir) {
   const nlohmann::json mold = entry.value("mold", nlohmann::json());
   if (!mold.is_object() || mold.value("solid", "").empty())

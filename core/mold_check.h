@@ -4,7 +4,7 @@
 // the part files (the cast) and the directions of result.json gives the
 // verdict result.json states, and every piece still molds its part (cavity
 // coverage, core/mold.h) exactly when result.json says the mold is complete,
-// and every registration key result.json lists is in the files. A mold that does not come apart passes when
+// and every registration key and vent result.json lists is in the files. A mold that does not come apart passes when
 // result.json says so: the check verifies that the user is told the truth;
 // `parting segment --require-removable` is what insists on removability.
 #pragma once
@@ -30,5 +30,9 @@ CheckItem checkMoldRemoval(const nlohmann::json& result, const std::vector<TriMe
 /// point half a radius from its centre towards the socket piece lies inside
 /// the bump piece (its ball) and outside the socket piece (its groove).
 CheckItem checkMoldKeys(const nlohmann::json& result, const std::string& dir);
+
+/// The global "vents" item: above every vent's air pocket that result.json
+/// lists (half a wall along the piece's direction) the piece has a hole.
+CheckItem checkMoldVents(const nlohmann::json& result, const std::string& dir);
 
 }  // namespace parting

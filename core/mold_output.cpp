@@ -25,6 +25,15 @@ json keysJson(const MoldResult& mold) {
   return j;
 }
 
+json ventsJson(const MoldResult& mold) {
+  json unvented = json::array();
+  for (const UnventedPocket& u : mold.unvented) unvented.push_back({{"at", vec(u.at)}, {"why", u.why}});
+  int made = 0;
+  for (const MoldPiece& p : mold.pieces) made += static_cast<int>(p.vents.size());
+  return {{"enabled", mold.settings.vents}, {"radius", mold.settings.ventRadius}, {"pocket_depth", mold.settings.ventDepth},
+          {"made", made}, {"unvented", unvented}};
+}
+
 json pieceJson(int id, const MoldPiece& p) {
   json j = {{"solid", moldFileName(id, "stl")},
             {"solid_obj", moldFileName(id, "obj")},
@@ -36,6 +45,8 @@ json pieceJson(int id, const MoldPiece& p) {
             {"cavity_coverage", p.cavityCoverage},
             {"solid_check", p.solidCheck.toJson()}};
   if (p.spout || !p.spoutProblem.empty()) j["spout_at"] = vec(p.spoutAt);
+  j["vents"] = json::array();
+  for (const Vec3& v : p.vents) j["vents"].push_back(vec(v));
   if (!p.spoutProblem.empty()) j["spout_problem"] = p.spoutProblem;
   if (!p.carveProblem.empty()) j["carve_problem"] = p.carveProblem;
   return j;
@@ -68,6 +79,7 @@ std::vector<json> writeMoldFiles(const std::string& dirName, const MoldResult& m
               {"coordinates", "mold_NN.stl/.obj are in input coordinates, assembled around the cast; each piece "
                               "comes off along its part's direction (frame z)"},
               {"keys", keysJson(mold)},
+              {"vents", ventsJson(mold)},
               {"complete", mold.complete()},
               {"min_cavity_coverage", kMinCavityCoverage},
               {"removability", mold.removability.toJson()}};

@@ -48,6 +48,7 @@ void moldSummary(const MoldResult& mold, LengthUnit units, std::vector<SummaryLi
     const MoldPiece& p = mold.pieces[id];
     bool problem = false;
     std::string notes = p.spout ? ", pour spout" : "";
+    if (!p.vents.empty()) notes += format(", %zu vent%s", p.vents.size(), p.vents.size() == 1 ? "" : "s");
     if (bumps[id] || sockets[id]) notes += format(", keys: %d bump%s, %d socket%s", bumps[id], bumps[id] == 1 ? "" : "s",
                                                   sockets[id], sockets[id] == 1 ? "" : "s");
     if (!p.spoutProblem.empty()) notes += ", NO SPOUT: " + p.spoutProblem, problem = true;
@@ -61,6 +62,15 @@ void moldSummary(const MoldResult& mold, LengthUnit units, std::vector<SummaryLi
     out.push_back({format("mold_%02zu: %d faces, volume %.4g%s", id, p.solid.numFaces(), p.solidCheck.volume,
                           notes.c_str()),
                    problem});
+  }
+  if (s.vents) {
+    int vents = 0;
+    for (const MoldPiece& p : mold.pieces) vents += static_cast<int>(p.vents.size());
+    out.push_back({format("mold: %d vent%s at air pockets (radius %.4g)", vents, vents == 1 ? "" : "s", s.ventRadius)});
+    for (const UnventedPocket& u : mold.unvented)
+      out.push_back({format("mold:   air pocket at (%.4g, %.4g, %.4g) has NO VENT: %s", u.at.x(), u.at.y(), u.at.z(),
+                            u.why.c_str()),
+                     true});
   }
   if (s.keys) {
     std::string keys = format("mold: %zu registration key%s", mold.keys.size(), mold.keys.size() == 1 ? "" : "s");

@@ -66,6 +66,7 @@ nlohmann::json moldToJson(const MoldOptions& m) {
   const Vec3& p = m.pourDirection;
   return {{"wall", optionalLength(m.wall)}, {"spout", m.spout}, {"spout_radius", optionalLength(m.spoutRadius)},
           {"keys", m.keys}, {"key_radius", optionalLength(m.keyRadius)},
+          {"vents", m.vents}, {"vent_radius", optionalLength(m.ventRadius)},
           {"pour_direction", {p.x(), p.y(), p.z()}}, {"removal_samples", m.removability.samplesPerPiece}};
 }
 
@@ -77,6 +78,8 @@ MoldOptions moldFromJson(const nlohmann::json& j, const std::string& source) {
   readOptionalLength(j, "spout_radius", &m.spoutRadius, source);
   readField(j, "keys", &m.keys, source);
   readOptionalLength(j, "key_radius", &m.keyRadius, source);
+  readField(j, "vents", &m.vents, source);
+  readOptionalLength(j, "vent_radius", &m.ventRadius, source);
   if (j.contains("pour_direction")) m.pourDirection = readVec3(j["pour_direction"], source, "options.mold.pour_direction");
   readField(j, "removal_samples", &m.removability.samplesPerPiece, source);
   return m;

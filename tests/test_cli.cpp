@@ -73,6 +73,7 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{"stepover", "ok.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n", "--process mill --stepover 0", "--stepover"},
         BadCase{"feed", "ok.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n", "--process mill --feed -5", "--feed"},
         BadCase{"wall", "ok.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n", "--wall -1", "--wall"},
+        BadCase{"ventradius", "ok.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n", "--vent-radius 0", "--vent-radius"},
         BadCase{"keyradius", "ok.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n", "--key-radius inf", "--key-radius"},
         BadCase{"pourzero", "ok.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n", "--pour-direction 0,0,0",
                 "--pour-direction"},
@@ -192,13 +193,15 @@ TEST(Cli, MoldProcessOnARealMesh) {
   ASSERT_EQ(test::runCommand(exe() + " check '" + *mesh + "' '" + dir + "/out' --json > '" + dir + "/check.json'"), 0);
   std::ifstream c(dir + "/check.json");
   const nlohmann::json check = nlohmann::json::parse(c);
-  bool removalItem = false, keysItem = false;
+  bool removalItem = false, keysItem = false, ventsItem = false;
   for (const auto& item : check["global"]) {
     if (item["name"] == "removal") removalItem = item["ok"].get<bool>();
     if (item["name"] == "keys") keysItem = item["ok"].get<bool>();
+    if (item["name"] == "vents") ventsItem = item["ok"].get<bool>();
   }
   EXPECT_TRUE(removalItem) << check["global"];
   EXPECT_TRUE(keysItem) << check["global"];
+  EXPECT_TRUE(ventsItem) << check["global"];
   // Registration keys (on by default) on spot at this seed: made, and the pieces still come apart.
   EXPECT_TRUE(result["mold"]["keys"]["enabled"].get<bool>());
   EXPECT_GE(result["mold"]["keys"]["made"].size(), 1u) << result["mold"]["keys"];

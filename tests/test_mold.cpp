@@ -6,6 +6,7 @@
 #include "core/mold.h"
 #include "core/mold_check.h"
 #include "core/mold_output.h"
+#include "core/mold_vents.h"
 #include "core/solid_check.h"
 #include "tests/support.h"
 
@@ -265,6 +266,73 @@ TEST(Mold, SpoutOpensTheHighestPieceAtTheTop) {
   EXPECT_TRUE(a.removability.removable);
 }
 
+// A sphere with two horns of different height on its top half: poured with
+// +z up, the taller horn's tip is the spout's place, and air is trapped in
+// the other horn (its tip lies 0.26 above the saddle between them).
+std::vector<TriMesh> hornedHalves() {
+  TriMesh sphere = test::makeSphere(24, 48);
+  for (Vec3& v : sphere.V) {
+    if (v.z() <= 0) continue;
+    const auto horn = [&](double x, double height) {
+      return height * std::exp(-((v.x() - x) * (v.x() - x) + v.y() * v.y()) / 0.05);
+    };
+    v.z() *= 1.0 + horn(0.5, 0.6) + horn(-0.5, 0.45);
+  }
+  std::vector<TriMesh> halves(2);
+  for (int h = 0; h < 2; ++h) {
+    halves[h].V = sphere.V;
+    for (int f = 0; f < sphere.numFaces(); ++f) {
+      const double z = (sphere.V[sphere.F[f][0]] + sphere.V[sphere.F[f][1]] + sphere.V[sphere.F[f][2]]).z();
+      if ((z > 0) == (h == 0)) halves[h].F.push_back(sphere.F[f]);
+    }
+  }
+  return halves;
+}
+
+TEST(Mold, AirPocketsAreTheHornTipsAndTheLowerOneGetsAVent) {
+  const std::vector<TriMesh> halves = hornedHalves();
+  const std::vector<AirPocket> pockets = airPockets(halves, Vec3::UnitZ(), 0.01);
+  ASSERT_EQ(pockets.size(), 2u) << "the two horn tips, nothing on the smooth rest";
+  EXPECT_NEAR(pockets[0].at.x(), 0.5, 0.1);
+  EXPECT_NEAR(pockets[1].at.x(), -0.5, 0.1);
+  EXPECT_EQ(pockets[1].parts, std::vector<int>{0});
+  // Poured the other way up, the bottom pole is the only pocket.
+  EXPECT_EQ(airPockets(halves, -Vec3::UnitZ(), 0.01).size(), 1u);
+
+  const MoldResult r = moldParts(halves, {Vec3::UnitZ(), -Vec3::UnitZ()}, resolveMoldOptions({}, 2.0));
+  ASSERT_TRUE(r.pieces[0].spout) << r.pieces[0].spoutProblem;
+  EXPECT_NEAR(r.pieces[0].spoutAt.x(), 0.5, 0.1) << "the spout at the taller horn";
+  ASSERT_EQ(r.pieces[0].vents.size(), 1u);
+  EXPECT_NEAR(r.pieces[0].vents[0].x(), -0.5, 0.1) << "the vent at the other";
+  EXPECT_TRUE(r.pieces[1].vents.empty());
+  EXPECT_TRUE(r.unvented.empty());
+  for (const MoldPiece& p : r.pieces) EXPECT_TRUE(p.solidCheck.ok()) << p.solidCheck.problem;
+  EXPECT_TRUE(r.removability.removable);
+  // The vent is a hole: along the piece's direction above the pocket, the piece has no material.
+  MoldOptions noVents;
+  noVents.vents = false;
+  const MoldResult plain = moldParts(halves, {Vec3::UnitZ(), -Vec3::UnitZ()}, resolveMoldOptions(noVents, 2.0));
+  const double hole = M_PI * std::pow(r.settings.ventRadius, 2) * r.settings.wall;
+  EXPECT_GT(plain.pieces[0].solidCheck.volume - r.pieces[0].solidCheck.volume, 0.8 * hole);
+  // The check finds the hole in the written piece, and not in the unvented one.
+  const std::string dir = test::scratchDir("mold_vents");
+  for (const auto* mold : {&r, &plain}) {
+    nlohmann::json summary;
+    const std::vector<nlohmann::json> entries = writeMoldFiles(dir, *mold, "model", &summary);
+    nlohmann::json result = {{"parts", nlohmann::json::array()}, {"mold", summary}};
+    for (const nlohmann::json& e : entries) result["parts"].push_back({{"mold", e}});
+    result["parts"][0]["mold"]["vents"] = {{r.pieces[0].vents[0].x(), r.pieces[0].vents[0].y(), r.pieces[0].vents[0].z()}};
+    const CheckItem item = checkMoldVents(result, dir);
+    EXPECT_EQ(item.ok, mold == &r) << item.detail;
+  }
+
+  // A pocket whose only piece is pulled (nearly) sideways cannot be vented: the mold says so.
+  const Vec3 sideways = Vec3(1, 0, 0.2).normalized();
+  const MoldResult side = moldParts(halves, {sideways, -Vec3::UnitZ()}, resolveMoldOptions({}, 2.0));
+  ASSERT_FALSE(side.unvented.empty());
+  EXPECT_NE(side.unvented[0].why.find("opens upwards"), std::string::npos) << side.unvented[0].why;
+}
+
 TEST(Mold, RejectsAbsurdParameters) {
   MoldOptions o;
   o.wall = -1.0;
@@ -277,6 +345,9 @@ TEST(Mold, RejectsAbsurdParameters) {
   EXPECT_THROW(validateMoldOptions(o), InputError);
   o = {};
   o.keyRadius = 0.0;
+  EXPECT_THROW(validateMoldOptions(o), InputError);
+  o = {};
+  o.ventRadius = -0.1;
   EXPECT_THROW(validateMoldOptions(o), InputError);
   EXPECT_NO_THROW(validateMoldOptions(MoldOptions{}));
 }

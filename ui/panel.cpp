@@ -103,6 +103,8 @@ void processSection(EditorState& s) {
     length("wall (0 = auto)", o.mold.wall);
     if (ImGui::Checkbox("pour spout", &o.mold.spout)) commitOptionsChange(s, before, "pour spout");
     if (o.mold.spout) length("spout radius (0 = auto)", o.mold.spoutRadius);
+    if (ImGui::Checkbox("vents at air pockets", &o.mold.vents)) commitOptionsChange(s, before, "vents");
+    if (o.mold.vents) length("vent radius (0 = auto)", o.mold.ventRadius);
     if (ImGui::Checkbox("registration keys", &o.mold.keys)) commitOptionsChange(s, before, "registration keys");
     if (o.mold.keys) length("key radius (0 = auto)", o.mold.keyRadius);
     return;
