@@ -262,6 +262,7 @@ void EditorApp::handleRequests() {
     worker_.makePieces();
     state_.view.showPieces = true;
   }
+  if (r.stopPieces) worker_.stopPieces();
   if (!r.exportDir.empty()) worker_.exportTo(r.exportDir);
   if (r.fitView) frameFaces(state_, {});
   if (!r.frameFaces.empty()) {

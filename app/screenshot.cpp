@@ -37,8 +37,10 @@ void applyViewName(EditorState& state, const std::string& name) {
 
 /// --pieces: the editor's own worker makes the solids, exactly as the
 /// Pieces button does: from the document's labeling, or from a fresh
-/// optimization run to convergence when it has none.
-void makePiecesHeadless(EditorState& state) {
+/// optimization run to convergence when it has none or when `refit` (the
+/// process changed between print and the others, so its labels no longer
+/// fit the candidate sets).
+void makePiecesHeadless(EditorState& state, bool refit) {
   if (state.options.process == Process::Surface)
     throw InputError("--pieces: the surface process makes no solids (use --process mold, mill or print)");
   WorkerOptions options;
@@ -48,7 +50,7 @@ void makePiecesHeadless(EditorState& state) {
   worker.setOptions(state.options);
   worker.setConstraints(state.constraints, state.constraintsVersion);
   const Snapshot* document = state.snapshot.get();
-  const bool labelled = document && !document->labels.empty() && document->labelDirections;
+  const bool labelled = !refit && document && !document->labels.empty() && document->labelDirections;
   if (labelled) worker.restoreLabeling(document->labels, *document->labelDirections);
   else worker.run();
   bool asked = false;
@@ -56,11 +58,11 @@ void makePiecesHeadless(EditorState& state) {
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
     if (!worker.idle()) continue;
     const std::shared_ptr<const Snapshot> snap = worker.latest();
-    if (snap->stage == "error") {
-      for (auto e = snap->messages.rbegin(); e != snap->messages.rend(); ++e)
-        if (e->level == LogEntry::Level::Error) throw std::runtime_error(e->text);
-      throw std::runtime_error("making the pieces failed");
-    }
+    // Nothing else edits this worker, so any error (or a cancel) ends the wait.
+    for (const LogEntry& e : snap->messages)
+      if (e.level == LogEntry::Level::Error) throw std::runtime_error(e.text);
+    if (snap->stage == "error" || snap->stage == "cancelled")
+      throw std::runtime_error("making the pieces stopped (" + snap->stage + ")");
     if (!asked && (labelled || snap->converged)) {
       worker.makePieces();
       asked = true;
@@ -117,14 +119,16 @@ int runScreenshot(const ScreenshotArgs& args) {
     }
     EditorState state;
     openDocument(state, args.input);
+    const bool printBefore = state.options.process == Process::Print;
     if (!args.process.empty()) {
       const std::optional<Process> process = parseProcess(args.process);
       if (!process) throw InputError("--process: unknown process '" + args.process + "' (mold, mill, print or surface)");
       state.options.process = *process;
     }
+    const bool refit = printBefore != (state.options.process == Process::Print);
     if (args.exploded >= 0) state.view.explode = std::min(args.exploded, 1.0f);
     if (args.heatMap) state.view.heatMap = true;
-    if (args.pieces) makePiecesHeadless(state);
+    if (args.pieces) makePiecesHeadless(state, refit);
     applyViewName(state, args.view);
     if (args.pieces && args.view.empty()) frameFaces(state, {});  // the document's view direction, framing the exploded pieces
     const Image image = renderHeadless(state, args);

@@ -33,9 +33,10 @@ struct OptimizationWorker::Pending {
   std::optional<std::pair<UserConstraints, uint64_t>> constraints;
   std::optional<std::pair<std::vector<int>, std::vector<Vec3>>> restore;
   std::optional<std::string> exportDir;
-  bool run = false, stop = false, restart = false, deform = false, pieces = false, quit = false;
+  bool run = false, stop = false, restart = false, deform = false, pieces = false, stopPieces = false, quit = false;
   bool any() const {
-    return mesh || options || constraints || restore || exportDir || run || stop || restart || deform || pieces || quit;
+    return mesh || options || constraints || restore || exportDir || run || stop || restart || deform || pieces ||
+           stopPieces || quit;
   }
 };
 
@@ -56,6 +57,7 @@ struct OptimizationWorker::State {
   std::shared_ptr<const DeformedResult> deformed;
   std::shared_ptr<const DeformedDisplay> deformedDisplay;
   std::vector<int> deformedLabels;  ///< the labeling `deformed` was made from
+  bool randomLabeling = false;  ///< the solver's labeling is a random start, not yet through one expansion cycle
   bool needPieces = false;   ///< make the pieces of the current deformation
   bool wantPieces = false;   ///< the user asked for pieces: remake them after every deformation
   bool piecesStale = false;
@@ -95,11 +97,13 @@ OptimizationWorker::~OptimizationWorker() {
 
 void OptimizationWorker::post(const std::function<void(Pending&)>& edit, bool cancel) {
   {
+    // The flags are raised under the lock: the worker clears them when it
+    // takes the pending edits, so a flag can never cancel the edit it came with.
     std::lock_guard<std::mutex> lock(mutex_);
     edit(*pending_);
+    if (cancel) cancel_.store(true);
+    cancelPieces_.store(true);
   }
-  if (cancel) cancel_.store(true);
-  cancelPieces_.store(true);
   wake_.notify_one();
 }
 
@@ -128,7 +132,10 @@ void OptimizationWorker::deform() {
   post([](Pending& p) { p.deform = true; }, false);
 }
 void OptimizationWorker::makePieces() {
-  post([](Pending& p) { p.pieces = true; }, false);
+  post([](Pending& p) { p.pieces = true, p.stopPieces = false; }, false);
+}
+void OptimizationWorker::stopPieces() {
+  post([](Pending& p) { p.stopPieces = true, p.pieces = false; }, false);
 }
 void OptimizationWorker::exportTo(const std::string& dir) {
   post([&](Pending& p) { p.exportDir = dir; }, false);
@@ -284,7 +291,8 @@ void OptimizationWorker::loop() {
     if (p.run) s.running = true;
     if (p.stop) s.running = s.needPieces = false;
     if (p.deform) s.needDeform = true;
-    if (p.pieces) s.needPieces = s.wantPieces = true;
+    if (p.pieces) s.wantPieces = true, s.needPieces = !s.pieces || s.piecesStale;  // current ones are kept
+    if (p.stopPieces) s.needPieces = s.wantPieces = false;
     if (p.exportDir) s.exportDir = p.exportDir;
   };
 
@@ -325,6 +333,7 @@ void OptimizationWorker::loop() {
       if (s.restore) s.log(LogEntry::Level::Warning, "the session's labeling does not fit the new sets: restarting");
       s.solver->initializeRandom(s.options.seed);
     }
+    s.randomLabeling = start.empty();
     s.restore.reset();
     s.converged = false;
   };
@@ -333,9 +342,11 @@ void OptimizationWorker::loop() {
     s.stage = "expansion";
     const ExpansionStep result = s.solver->step();
     ++s.expansions;
+    if (s.expansions >= static_cast<int64_t>(s.sets->size())) s.randomLabeling = false;  // a full cycle done
     s.progress = 0.0;
     if (result.converged) {
       s.converged = true;
+      s.randomLabeling = false;
       s.running = false;
       s.stage = "converged";
       s.progress = 1.0;
@@ -357,7 +368,7 @@ void OptimizationWorker::loop() {
     return s.solver != nullptr;
   };
 
-  auto deformNow = [&] {
+  auto deformNow = [&](const Progress& stageProgress) {
     if (!ensureSolver()) {
       s.needDeform = false;
       return;
@@ -365,7 +376,7 @@ void OptimizationWorker::loop() {
     std::vector<int> labels = s.solver->labels();
     timed("deform", [&] {
       s.deformed = std::make_shared<const DeformedResult>(
-          deformAndRemesh(*s.mesh, *s.sets, labels, s.constraints, s.options, progress));
+          deformAndRemesh(*s.mesh, *s.sets, labels, s.constraints, s.options, stageProgress));
     });
     s.deformedLabels = std::move(labels);
     s.deformedDisplay = std::make_shared<const DeformedDisplay>(makeDeformedDisplay(*s.deformed, minFacing(s.options)));
@@ -382,7 +393,7 @@ void OptimizationWorker::loop() {
   // The current labeling and its deformation as runPipeline would return them,
   // with the process stage run (issue #5): what export writes and the pieces view shows.
   auto processResult = [&](const Progress& stageProgress) {
-    if (!s.deformed || s.deformedLabels != s.solver->labels()) deformNow();
+    if (!s.deformed || s.deformedLabels != s.solver->labels()) deformNow(stageProgress);
     PipelineResult result;
     result.options = s.options;
     result.directions = s.directions;
@@ -431,10 +442,17 @@ void OptimizationWorker::loop() {
       s.log(LogEntry::Level::Error, "pieces: nothing to make yet (run the optimization first)");
       return;
     }
-    if (!s.deformed || s.deformedLabels != s.solver->labels()) deformNow();
-    s.needPieces = false;
+    if (s.randomLabeling) {
+      // Thousands of one-face parts would take minutes to mold and show nothing useful.
+      s.log(LogEntry::Level::Error, "pieces: the labeling is a random start (a session's labeling that does not fit "
+                                    "the candidate sets restarts); run the optimization first");
+      return;
+    }
+    // Any edit cancels this stage (the deformation it may need included), so painting never waits for it.
     Progress stageProgress = progress;
     stageProgress.cancel = &cancelPieces_;
+    if (!s.deformed || s.deformedLabels != s.solver->labels()) deformNow(stageProgress);
+    s.needPieces = false;
     std::optional<PipelineResult> result;
     timed("pieces", [&] { result = processResult(stageProgress); });
     publishPieces(*result);
@@ -470,7 +488,7 @@ void OptimizationWorker::loop() {
         if (!s.solver) createSolver();
         step();
       } else if (s.needDeform) {
-        deformNow();
+        deformNow(progress);
       } else if (s.exportDir) {
         exportNow();
       } else if (s.needPieces) {
@@ -478,6 +496,7 @@ void OptimizationWorker::loop() {
       }
     } catch (const Cancelled&) {
       s.stage = "cancelled";
+      s.needPieces = s.wantPieces;  // a cancelled pieces stage runs again after the edit that cancelled it
     } catch (const std::exception& e) {
       s.log(LogEntry::Level::Error, e.what());
       s.running = s.needDeform = s.needSets = s.needPieces = false;

@@ -64,6 +64,8 @@ class OptimizationWorker {
   /// Snapshot::pieces, and makes them again after every later deformation.
   /// Any other edit cancels a pieces stage that is running; it restarts after.
   void makePieces();
+  /// Stops keeping the pieces up to date (the view no longer shows them); the last ones stay in the snapshot.
+  void stopPieces();
   /// Writes the CLI's output directory (core/pipeline.h writeOutputDirectory) for the current labeling.
   void exportTo(const std::string& dir);
 

@@ -868,10 +868,17 @@ CheckReport checkOutputDirectory(const std::string& inputPath, const std::string
                                                           : skippedItem("solid", "part file unreadable"));
     std::vector<Vec3> directions;
     for (const PartEntry& p : entries) directions.push_back(p.direction);
-    report.global.push_back(allReadable ? checkMoldRemoval(*result, meshes, directions, outDir, progress)
-                                        : skippedItem("removal", "needs every part file"));
-    report.global.push_back(checkMoldKeys(*result, outDir));
-    report.global.push_back(checkMoldVents(*result, outDir));
+    std::vector<TriMesh> pieces;
+    const std::string unread = readMoldPieces(*result, outDir, &pieces);
+    if (!unread.empty() || pieces.size() != entries.size()) {
+      const std::string why = unread.empty() ? "result.json: pieces and parts differ in number" : unread;
+      for (const char* item : {"removal", "keys", "vents"}) report.global.push_back({item, false, why, 1});
+    } else {
+      report.global.push_back(allReadable ? checkMoldRemoval(*result, meshes, pieces, directions, progress)
+                                          : skippedItem("removal", "needs every part file"));
+      report.global.push_back(checkMoldKeys(*result, pieces));
+      report.global.push_back(checkMoldVents(*result, pieces));
+    }
   }
   if (distance >= 0.0)
     report.global.push_back(deviationItem(distance, boundingBoxDiagonal(input->mesh), options, &report.hausdorff));

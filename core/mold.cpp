@@ -7,6 +7,7 @@
 #include "core/mesh_io.h"
 #include "core/mold_keys.h"
 #include "core/mold_vents.h"
+#include "core/solid_query.h"
 
 #include <CGAL/AABB_traits.h>
 #include <CGAL/AABB_tree.h>
@@ -17,6 +18,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <memory>
 
 namespace parting {
 
@@ -210,6 +212,10 @@ namespace {
 // degrees of the pouring direction.
 constexpr double kVentMinRise = 0.5;
 
+// Each vent is one corefinement of its block: a noisy scan's many tiny
+// pockets are capped (the rest are reported unvented).
+constexpr int kMaxVents = 32;
+
 // The holes of one piece: the spout's and the vents' cavity points.
 struct Holes {
   bool spout = false;
@@ -233,8 +239,13 @@ std::vector<Holes> planHoles(const std::vector<TriMesh>& parts, const std::vecto
         if (up.dot(p) > highest) highest = up.dot(p), spoutPart = static_cast<int>(i), spoutAt = p;
   if (spoutPart >= 0) holes[spoutPart].spout = true, holes[spoutPart].spoutAt = spoutAt;
   if (!settings.vents) return holes;
+  int planned = 0;
   for (const AirPocket& pocket : airPockets(parts, up, settings.ventDepth)) {
     if (spoutPart >= 0 && (pocket.at - spoutAt).norm() <= settings.spoutRadius) continue;  // the spout vents it
+    if (planned == kMaxVents) {
+      r.unvented.push_back({pocket.at, "more than " + std::to_string(kMaxVents) + " air pockets: the highest are vented"});
+      continue;
+    }
     int best = -1;
     for (const int i : pocket.parts)
       if (best < 0 || directions[i].dot(up) > directions[best].dot(up)) best = i;
@@ -246,6 +257,7 @@ std::vector<Holes> planHoles(const std::vector<TriMesh>& parts, const std::vecto
       continue;
     }
     holes[best].vents.push_back(pocket.at);
+    ++planned;
   }
   return holes;
 }
@@ -282,6 +294,7 @@ std::vector<TriMesh> buildBlocks(const std::vector<TriMesh>& parts, const std::v
       }
     }
     for (const Vec3& at : holes[i].vents) {
+      progress.checkCancel();
       std::string why = piece.carveProblem;
       std::optional<TriMesh> cut;
       if (why.empty()) cut = cutHole(block, surfaces[i], piece.frame.toFrame(at), settings.ventRadius, piece.backHeight, &why);
@@ -319,6 +332,30 @@ std::vector<int> carvingOrder(const std::vector<TriMesh>& parts, const std::vect
   return order;
 }
 
+// A vent is cut into its own piece's block before carving; a neighbour that
+// keeps material over the hole's column (carved first, its block reaching
+// there) closes it. Such vents are reported unvented, as `parting check`
+// would find them closed.
+void dropCoveredVents(MoldResult& r) {
+  std::vector<std::unique_ptr<SolidQuery>> queries(r.pieces.size());
+  for (size_t i = 0; i < r.pieces.size(); ++i) {
+    MoldPiece& piece = r.pieces[i];
+    std::vector<Vec3> open;
+    for (const Vec3& at : piece.vents) {
+      const Vec3 q = at + 0.5 * r.settings.wall * piece.frame.z;
+      int cover = -1;
+      for (size_t j = 0; j < r.pieces.size() && cover < 0; ++j) {
+        if (j == i || !r.pieces[j].solidCheck.ok()) continue;
+        if (!queries[j]) queries[j] = std::make_unique<SolidQuery>(r.pieces[j].solid);
+        if (queries[j]->near(q, 0.0) && queries[j]->contains(q)) cover = static_cast<int>(j);
+      }
+      if (cover < 0) open.push_back(at);
+      else r.unvented.push_back({at, "piece " + std::to_string(cover) + " covers the vent hole"});
+    }
+    piece.vents = std::move(open);
+  }
+}
+
 std::vector<TriMesh> pieceSolids(const std::vector<MoldPiece>& pieces) {
   std::vector<TriMesh> out;
   for (const MoldPiece& p : pieces) out.push_back(p.solid);
@@ -353,8 +390,10 @@ void addKeys(const std::vector<TriMesh>& parts, const std::vector<Vec3>& directi
     const auto newlyStuck = [&](int i) {
       return std::count(keyed.stuck.begin(), keyed.stuck.end(), i) && !std::count(unkeyed.stuck.begin(), unkeyed.stuck.end(), i);
     };
+    const size_t excluded = placement.excludedPairs.size();
     for (const MoldKey& k : r.keys)
       if (newlyStuck(k.bump) || newlyStuck(k.socket)) placement.excludedPairs.emplace_back(k.bump, k.socket);
+    if (placement.excludedPairs.size() == excluded) break;  // a third piece got stuck: the same keys again would not help
   }
   r.keysProblem = "keys left out: with them the pieces would come apart less well";
   r.keys.clear();
@@ -412,6 +451,7 @@ MoldResult moldParts(const std::vector<TriMesh>& parts, const std::vector<Vec3>&
 
   r.removability = moldRemovability(pieceSolids(r.pieces), parts, directions, settings.removability, progress);
   if (settings.keys) addKeys(parts, directions, settings, diagonal, progress, r);
+  dropCoveredVents(r);  // on the final solids: carving and keys may both reach over a vent
   return r;
 }
 

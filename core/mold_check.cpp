@@ -7,6 +7,7 @@
 
 #include <filesystem>
 #include <memory>
+#include <optional>
 #include <sstream>
 
 namespace fs = std::filesystem;
@@ -23,87 +24,109 @@ std::string joined(const std::vector<int>& ids) {
   return out.str();
 }
 
-/// The pieces named in result.json's parts[i].mold.solid, in part order;
-/// an empty string or why they could not be read.
-std::string readPieces(const nlohmann::json& result, const std::string& dir, std::vector<TriMesh>* pieces) {
-  const nlohmann::json& list = result["parts"];
-  for (size_t i = 0; i < list.size(); ++i) {
-    const std::string file = list[i].value("mold", nlohmann::json::object()).value("solid", "");
-    try {
-      pieces->push_back(readTriangles((fs::path(dir) / file).string()));
-    } catch (const std::exception& e) {
-      return std::string("cannot read a mold piece: ") + e.what();
-    }
+/// Three numbers, or nullopt.
+std::optional<Vec3> vec3(const nlohmann::json& j) {
+  if (!j.is_array() || j.size() != 3) return std::nullopt;
+  for (const nlohmann::json& x : j)
+    if (!x.is_number()) return std::nullopt;
+  return Vec3(j[0].get<double>(), j[1].get<double>(), j[2].get<double>());
+}
+
+/// `item` run on result.json; a field of the wrong type fails the item instead of the whole check.
+template <class Item>
+CheckItem guarded(const char* name, const Item& item) {
+  try {
+    return item();
+  } catch (const nlohmann::json::exception& e) {
+    return failed(name, std::string("result.json: malformed (") + e.what() + ")");
   }
-  return "";
 }
 
 }  // namespace
 
-CheckItem checkMoldKeys(const nlohmann::json& result, const std::string& dir) {
-  const nlohmann::json summary = result.value("mold", nlohmann::json());
-  const nlohmann::json keys = summary.is_object() ? summary.value("keys", nlohmann::json()) : nlohmann::json();
-  if (!keys.is_object() || !keys.contains("made") || !keys["made"].is_array())
-    return failed("keys", "result.json: no \"mold.keys.made\" list");
-  if (keys["made"].empty())
-    return {"keys", true, keys.value("enabled", false) ? "no keys were made, as result.json says" : "keys are off"};
-  std::vector<TriMesh> pieces;
-  if (const std::string problem = readPieces(result, dir, &pieces); !problem.empty()) return failed("keys", problem);
-  std::vector<std::unique_ptr<SolidQuery>> inside(pieces.size());
-  int index = 0;
-  for (const nlohmann::json& k : keys["made"]) {
-    const int bump = k.value("bump", -1), socket = k.value("socket", -1);
-    const double radius = k.value("radius", 0.0);
-    if (bump < 0 || socket < 0 || bump >= int(pieces.size()) || socket >= int(pieces.size()) || bump == socket ||
-        !(radius > 0.0) || !k.contains("at") || !k.contains("normal"))
-      return failed("keys", "result.json: key " + std::to_string(index) + " is malformed");
-    const Vec3 at(k["at"][0].get<double>(), k["at"][1].get<double>(), k["at"][2].get<double>());
-    const Vec3 n = Vec3(k["normal"][0].get<double>(), k["normal"][1].get<double>(), k["normal"][2].get<double>()).normalized();
-    for (const int i : {bump, socket})
-      if (!inside[i]) inside[i] = std::make_unique<SolidQuery>(pieces[i]);
-    // Halfway out on the socket's side: the bump piece's ball, the socket piece's groove.
-    const Vec3 q = at + 0.5 * radius * n;
-    if (!inside[bump]->contains(q) || inside[socket]->contains(q))
-      return failed("keys", "key " + std::to_string(index) + ": mold_" + std::to_string(bump) +
-                                " has no ball in mold_" + std::to_string(socket) + "'s groove at the point result.json gives");
-    ++index;
+std::string readMoldPieces(const nlohmann::json& result, const std::string& dir, std::vector<TriMesh>* pieces) {
+  try {
+    const nlohmann::json& list = result.at("parts");
+    for (size_t i = 0; i < list.size(); ++i) {
+      const std::string file = list.at(i).at("mold").at("solid").get<std::string>();
+      pieces->push_back(readTriangles((fs::path(dir) / file).string()));
+    }
+  } catch (const nlohmann::json::exception& e) {
+    return std::string("result.json: a part has no \"mold\" solid (") + e.what() + ")";
+  } catch (const std::exception& e) {
+    return std::string("cannot read a mold piece: ") + e.what();
   }
-  return {"keys", true, std::to_string(index) + " keys: each ball is on its piece and in the other's groove"};
+  return "";
 }
 
-CheckItem checkMoldVents(const nlohmann::json& result, const std::string& dir) {
-  const nlohmann::json summary = result.value("mold", nlohmann::json());
-  const double wall = summary.is_object() ? summary.value("wall", 0.0) : 0.0;
-  const nlohmann::json& list = result["parts"];
-  int vents = 0;
-  for (size_t i = 0; i < list.size(); ++i) {
-    const nlohmann::json mold = list[i].value("mold", nlohmann::json::object());
-    const nlohmann::json holes = mold.value("vents", nlohmann::json::array());
-    if (holes.empty()) continue;
-    if (!(wall > 0.0) || !mold.contains("frame")) return failed("vents", "result.json: vents without a wall or frame");
-    const nlohmann::json& z = mold["frame"]["z"];
-    const Vec3 d = Vec3(z[0].get<double>(), z[1].get<double>(), z[2].get<double>()).normalized();
-    TriMesh piece;
-    try {
-      piece = readTriangles((fs::path(dir) / mold.value("solid", "")).string());
-    } catch (const std::exception& e) {
-      return failed("vents", std::string("cannot read a mold piece: ") + e.what());
+CheckItem checkMoldKeys(const nlohmann::json& result, const std::vector<TriMesh>& pieces) {
+  return guarded("keys", [&]() -> CheckItem {
+    const nlohmann::json summary = result.value("mold", nlohmann::json::object());
+    if (!summary.is_object() || !summary.contains("keys"))
+      return {"keys", true, "result.json lists no keys (written before keys existed)", 0, true};
+    const nlohmann::json& keys = summary["keys"];
+    if (!keys.is_object() || !keys.contains("made") || !keys["made"].is_array())
+      return failed("keys", "result.json: no \"mold.keys.made\" list");
+    if (keys["made"].empty())
+      return {"keys", true, keys.value("enabled", false) ? "no keys were made, as result.json says" : "keys are off"};
+    std::vector<std::unique_ptr<SolidQuery>> inside(pieces.size());
+    int index = 0;
+    for (const nlohmann::json& k : keys["made"]) {
+      const int bump = k.value("bump", -1), socket = k.value("socket", -1);
+      const double radius = k.value("radius", 0.0);
+      const std::optional<Vec3> at = vec3(k.value("at", nlohmann::json())), normal = vec3(k.value("normal", nlohmann::json()));
+      if (bump < 0 || socket < 0 || bump >= int(pieces.size()) || socket >= int(pieces.size()) || bump == socket ||
+          !(radius > 0.0) || !at || !normal || !(normal->norm() > 0.0))
+        return failed("keys", "result.json: key " + std::to_string(index) + " is malformed");
+      for (const int i : {bump, socket})
+        if (!inside[i]) inside[i] = std::make_unique<SolidQuery>(pieces[i]);
+      // Halfway out on the socket's side: the bump piece's ball, the socket piece's groove.
+      const Vec3 q = *at + 0.5 * radius * normal->normalized();
+      if (!inside[bump]->contains(q) || inside[socket]->contains(q))
+        return failed("keys", "key " + std::to_string(index) + ": mold_" + std::to_string(bump) + " has no ball in mold_" +
+                                  std::to_string(socket) + "'s groove at the point result.json gives");
+      ++index;
     }
-    const SolidQuery query(piece);
-    for (const nlohmann::json& v : holes) {
-      // Half a wall above the pocket along the piece's direction: inside the hole, not in material.
-      const Vec3 at(v[0].get<double>(), v[1].get<double>(), v[2].get<double>());
-      if (query.contains(at + 0.5 * wall * d))
-        return failed("vents", "mold_" + std::to_string(i) + " has material where result.json puts a vent, above (" +
-                                   std::to_string(at.x()) + ", " + std::to_string(at.y()) + ", " + std::to_string(at.z()) + ")");
-      ++vents;
+    return {"keys", true, std::to_string(index) + " keys: each ball is on its piece and in the other's groove"};
+  });
+}
+
+CheckItem checkMoldVents(const nlohmann::json& result, const std::vector<TriMesh>& pieces) {
+  return guarded("vents", [&]() -> CheckItem {
+    const nlohmann::json summary = result.value("mold", nlohmann::json::object());
+    const double wall = summary.is_object() ? summary.value("wall", 0.0) : 0.0;
+    std::vector<std::unique_ptr<SolidQuery>> queries(pieces.size());
+    const auto inside = [&](size_t i, const Vec3& p) {
+      if (!queries[i]) queries[i] = std::make_unique<SolidQuery>(pieces[i]);
+      return queries[i]->contains(p);
+    };
+    const nlohmann::json& list = result.at("parts");
+    int vents = 0;
+    for (size_t i = 0; i < list.size() && i < pieces.size(); ++i) {
+      const nlohmann::json& mold = list.at(i).at("mold");
+      const nlohmann::json holes = mold.value("vents", nlohmann::json::array());
+      if (!holes.is_array() || holes.empty()) continue;
+      const std::optional<Vec3> z = vec3(mold.value("frame", nlohmann::json::object()).value("z", nlohmann::json()));
+      if (!(wall > 0.0) || !z || !(z->norm() > 0.0)) return failed("vents", "result.json: vents without a wall or frame");
+      for (const nlohmann::json& v : holes) {
+        const std::optional<Vec3> at = vec3(v);
+        if (!at) return failed("vents", "result.json: a vent of mold_" + std::to_string(i) + " is malformed");
+        // Half a wall above the pocket along the piece's direction: open in every piece, not material.
+        const Vec3 q = *at + 0.5 * wall * z->normalized();
+        for (size_t j = 0; j < pieces.size(); ++j)
+          if (inside(j, q))
+            return failed("vents", "mold_" + std::to_string(j) + " has material in mold_" + std::to_string(i) +
+                                       "'s vent above (" + std::to_string(at->x()) + ", " + std::to_string(at->y()) +
+                                       ", " + std::to_string(at->z()) + ")");
+        ++vents;
+      }
     }
-  }
-  const size_t unvented = summary.is_object() ? summary.value("vents", nlohmann::json::object())
-                                                    .value("unvented", nlohmann::json::array()).size()
-                                              : 0;
-  return {"vents", true, std::to_string(vents) + " vents open where result.json says" +
-                             (unvented ? "; " + std::to_string(unvented) + " air pockets unvented, as it says" : "")};
+    const size_t unvented = summary.is_object() ? summary.value("vents", nlohmann::json::object())
+                                                      .value("unvented", nlohmann::json::array()).size()
+                                                : 0;
+    return {"vents", true, std::to_string(vents) + " vents open where result.json says" +
+                               (unvented ? "; " + std::to_string(unvented) + " air pockets unvented, as it says" : "")};
+  });
 }
 
 CheckItem checkMoldPiece(const nlohmann::json& entry, const std::string& dir) {
@@ -114,13 +137,12 @@ CheckItem checkMoldPiece(const nlohmann::json& entry, const std::string& dir) {
 }
 
 CheckItem checkMoldRemoval(const nlohmann::json& result, const std::vector<TriMesh>& parts,
-                           const std::vector<Vec3>& directions, const std::string& dir, const Progress& progress) {
+                           const std::vector<TriMesh>& pieces, const std::vector<Vec3>& directions,
+                           const Progress& progress) {
   const nlohmann::json summary = result.value("mold", nlohmann::json());
   const nlohmann::json claim = summary.is_object() ? summary.value("removability", nlohmann::json()) : nlohmann::json();
   if (!claim.is_object() || !claim.contains("removable") || !claim["removable"].is_boolean())
     return failed("removal", "result.json: no \"mold.removability.removable\" verdict");
-  std::vector<TriMesh> pieces;
-  if (const std::string problem = readPieces(result, dir, &pieces); !problem.empty()) return failed("removal", problem);
   if (pieces.size() != parts.size()) return failed("removal", "result.json: pieces and parts differ in number");
   // Each piece must still mold its part, as result.json's "complete" says.
   Vec3 lo = Vec3::Constant(1e300), hi = Vec3::Constant(-1e300);

@@ -21,18 +21,23 @@ namespace parting {
 /// The "solid" item of one part's piece; `entry` is result.json's parts[i].
 CheckItem checkMoldPiece(const nlohmann::json& entry, const std::string& dir);
 
+/// The pieces result.json's parts[i].mold.solid name, read from `dir`;
+/// returns an empty string, or why they could not be read.
+std::string readMoldPieces(const nlohmann::json& result, const std::string& dir, std::vector<TriMesh>* pieces);
+
 /// The global "removal" item. `result` is result.json, `parts` the part files
-/// as read, `directions` their directions.
+/// as read, `pieces` the mold pieces (readMoldPieces), `directions` the parts' directions.
 CheckItem checkMoldRemoval(const nlohmann::json& result, const std::vector<TriMesh>& parts,
-                           const std::vector<Vec3>& directions, const std::string& dir, const Progress& progress = {});
+                           const std::vector<TriMesh>& pieces, const std::vector<Vec3>& directions,
+                           const Progress& progress = {});
 
 /// The global "keys" item: every key result.json lists is in the files -- the
 /// point half a radius from its centre towards the socket piece lies inside
 /// the bump piece (its ball) and outside the socket piece (its groove).
-CheckItem checkMoldKeys(const nlohmann::json& result, const std::string& dir);
+CheckItem checkMoldKeys(const nlohmann::json& result, const std::vector<TriMesh>& pieces);
 
 /// The global "vents" item: above every vent's air pocket that result.json
-/// lists (half a wall along the piece's direction) the piece has a hole.
-CheckItem checkMoldVents(const nlohmann::json& result, const std::string& dir);
+/// lists (half a wall along the piece's direction) no piece has material.
+CheckItem checkMoldVents(const nlohmann::json& result, const std::vector<TriMesh>& pieces);
 
 }  // namespace parting

@@ -27,13 +27,15 @@ std::pair<Vec3, Vec3> tangents(const Vec3& n) {
 
 /// The ball, pulled with its piece along `d` until it leaves `extent`, keeps
 /// clear of the cast: samples half a radius apart, each 1.25 radii away (so
-/// every point between them is a radius away).
+/// every point between them is a radius away). A path longer than 4096
+/// samples (a radius far below the mold's size) counts as not clear.
 bool pathClear(const Vec3& at, const Vec3& d, double radius, const SolidQuery& cast, const std::array<Vec3, 2>& extent) {
-  for (double t = 0.0;; t += 0.5 * radius) {
-    const Vec3 p = at + t * d;
+  for (int step = 0; step < 4096; ++step) {
+    const Vec3 p = at + (0.5 * radius * step) * d;
     if ((p.array() < extent[0].array() - radius).any() || (p.array() > extent[1].array() + radius).any()) return true;
     if (cast.distance(p) < 1.25 * radius) return false;
   }
+  return false;
 }
 
 /// Ball centres on the contact faces: points on every piece where an
@@ -41,8 +43,7 @@ bool pathClear(const Vec3& at, const Vec3& d, double radius, const SolidQuery& c
 /// carrying the bump, keeping 1.5 radii from the cast.
 std::vector<Candidate> contactCandidates(const std::vector<MoldPiece>& pieces,
                                          const std::vector<std::unique_ptr<SolidQuery>>& solids, const SolidQuery& cast,
-                                         const std::array<Vec3, 2>& extent, double radius,
-                                         const KeyPlacement& placement, const Progress& progress) {
+                                         double radius, const KeyPlacement& placement, const Progress& progress) {
   std::vector<Candidate> out;
   for (int later = 0; later < static_cast<int>(pieces.size()); ++later) {
     progress.checkCancel();
@@ -51,6 +52,7 @@ std::vector<Candidate> contactCandidates(const std::vector<MoldPiece>& pieces,
     std::vector<int> faceOf;
     const std::vector<Vec3> samples = sampleSurface(pieces[later].solid, placement.samplesPerPiece, &faceOf);
     for (size_t s = 0; s < samples.size(); ++s) {
+      if (s % 256 == 0) progress.checkCancel();
       const Vec3& p = samples[s];
       int earlier = -1;
       double best = reach;
@@ -65,7 +67,7 @@ std::vector<Candidate> contactCandidates(const std::vector<MoldPiece>& pieces,
       const Vec3 onEarlier = solids[earlier]->closestPoint(p);
       const Vec3 at = 0.5 * (p + onEarlier);
       const double room = cast.distance(at);
-      if (room < 1.5 * radius || !pathClear(at, pieces[earlier].frame.z, radius, cast, extent)) continue;
+      if (room < 1.5 * radius) continue;
       // The later piece's outward normal points into the earlier piece.
       out.push_back({earlier, later, at, -faceNormal(pieces[later].solid, faceOf[s]), std::min(room, 4.0 * radius)});
     }
@@ -94,7 +96,10 @@ bool ballFits(const Candidate& c, double radius, const std::vector<std::unique_p
 }
 
 std::vector<MoldKey> placeKeys(const std::vector<Candidate>& candidates, double radius,
-                               const std::vector<std::unique_ptr<SolidQuery>>& solids, const KeyPlacement& placement) {
+                               const std::vector<MoldPiece>& pieces,
+                               const std::vector<std::unique_ptr<SolidQuery>>& solids, const SolidQuery& cast,
+                               const std::array<Vec3, 2>& extent, const KeyPlacement& placement,
+                               const Progress& progress) {
   std::vector<MoldKey> keys;
   std::map<std::pair<int, int>, int> perPair;
   for (const Candidate& c : candidates) {
@@ -103,7 +108,10 @@ std::vector<MoldKey> placeKeys(const std::vector<Candidate>& candidates, double 
     const bool crowded = std::any_of(keys.begin(), keys.end(), [&](const MoldKey& k) {
       return (k.at - c.at).norm() < placement.spacing * radius;
     });
-    if (crowded || !ballFits(c, radius, solids)) continue;
+    progress.checkCancel();
+    // The cheap tests first: the path test walks the ball out of the mold.
+    if (crowded || !ballFits(c, radius, solids) || !pathClear(c.at, pieces[c.bump].frame.z, radius, cast, extent))
+      continue;
     keys.push_back({c.bump, c.socket, c.at, c.normal, radius});
     ++count;
   }
@@ -157,8 +165,9 @@ std::vector<MoldKey> addRegistrationKeys(std::vector<MoldPiece>& pieces, const s
   if (castMesh.F.empty()) return {};
   const SolidQuery cast(castMesh);
   const std::array<Vec3, 2> extent = {lo.cwiseMin(cast.box()[0]), hi.cwiseMax(cast.box()[1])};
-  const std::vector<MoldKey> placed = placeKeys(
-      contactCandidates(pieces, solids, cast, extent, radius, placement, progress), radius, solids, placement);
+  const std::vector<MoldKey> placed =
+      placeKeys(contactCandidates(pieces, solids, cast, radius, placement, progress), radius, pieces, solids, cast,
+                extent, placement, progress);
 
   const double shortEdge = 1e-6 * (hi - lo).norm();
   std::vector<MoldKey> made;

@@ -161,6 +161,19 @@ TEST(Worker, MakesTheMoldPiecesOfItsLabelingAndRemakesThemForANewWall) {
   snap = waitForPieces(worker, &first, timeout);
   ASSERT_TRUE(snap) << "pieces were not remade; stage " << worker.latest()->stage;
   EXPECT_GT(boundingBoxDiagonal(snap->pieces->mesh), firstDiagonal) << "a thicker wall makes larger pieces";
+
+  // Hidden pieces are no longer kept up to date: an option change leaves them stale.
+  const std::shared_ptr<const PiecesDisplay> second = snap->pieces;
+  worker.stopPieces();
+  o.mold.wall = 0.3;
+  worker.setOptions(o);
+  const auto start = Clock::now();
+  while (!worker.idle() && std::chrono::duration<double>(Clock::now() - start).count() < timeout)
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  ASSERT_TRUE(worker.idle());
+  EXPECT_EQ(worker.latest()->pieces, second);
+  EXPECT_TRUE(worker.latest()->piecesStale);
 }
 
 }  // namespace

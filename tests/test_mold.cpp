@@ -46,9 +46,8 @@ bool blocks(const RemovabilityResult& r, int piece, int by) {
   return false;
 }
 
-// The two halves of a sphere, split at the equator.
-std::vector<TriMesh> sphereHalves() {
-  const TriMesh sphere = test::makeSphere(16, 32);
+// A closed mesh split at z = 0 (by face centroid): the upper faces, the lower ones.
+std::vector<TriMesh> splitAtZero(const TriMesh& sphere) {
   std::vector<TriMesh> halves(2);
   for (int h = 0; h < 2; ++h) {
     halves[h].V = sphere.V;
@@ -59,6 +58,9 @@ std::vector<TriMesh> sphereHalves() {
   }
   return halves;
 }
+
+// The two halves of a sphere, split at the equator.
+std::vector<TriMesh> sphereHalves() { return splitAtZero(test::makeSphere(16, 32)); }
 
 }  // namespace
 
@@ -225,11 +227,17 @@ TEST(Mold, KeysSitOnTheContactFaceAndThePiecesStillComeOff) {
   const std::vector<nlohmann::json> entries = writeMoldFiles(dir, r, "model", &summary);
   nlohmann::json result = {{"parts", nlohmann::json::array()}, {"mold", summary}};
   for (const nlohmann::json& e : entries) result["parts"].push_back({{"mold", e}});
-  const CheckItem found = checkMoldKeys(result, dir);
+  std::vector<TriMesh> pieces;
+  ASSERT_EQ(readMoldPieces(result, dir, &pieces), "");
+  const CheckItem found = checkMoldKeys(result, pieces);
   EXPECT_TRUE(found.ok) << found.detail;
   result["mold"]["keys"]["made"][0]["at"] = {0.5, 0.5, 2.0};  // in the air above both pieces
-  const CheckItem wrong = checkMoldKeys(result, dir);
+  const CheckItem wrong = checkMoldKeys(result, pieces);
   EXPECT_FALSE(wrong.ok) << wrong.detail;
+  result["mold"]["keys"]["made"][0]["at"] = {0.5, "x"};  // malformed: a failed item, not a crash
+  EXPECT_FALSE(checkMoldKeys(result, pieces).ok);
+  result["mold"]["keys"]["made"][0] = "key";
+  EXPECT_FALSE(checkMoldKeys(result, pieces).ok);
 }
 
 TEST(Mold, AnInsideCornerIsReportedIncomplete) {
@@ -278,15 +286,7 @@ std::vector<TriMesh> hornedHalves() {
     };
     v.z() *= 1.0 + horn(0.5, 0.6) + horn(-0.5, 0.45);
   }
-  std::vector<TriMesh> halves(2);
-  for (int h = 0; h < 2; ++h) {
-    halves[h].V = sphere.V;
-    for (int f = 0; f < sphere.numFaces(); ++f) {
-      const double z = (sphere.V[sphere.F[f][0]] + sphere.V[sphere.F[f][1]] + sphere.V[sphere.F[f][2]]).z();
-      if ((z > 0) == (h == 0)) halves[h].F.push_back(sphere.F[f]);
-    }
-  }
-  return halves;
+  return splitAtZero(sphere);
 }
 
 TEST(Mold, AirPocketsAreTheHornTipsAndTheLowerOneGetsAVent) {
@@ -322,7 +322,9 @@ TEST(Mold, AirPocketsAreTheHornTipsAndTheLowerOneGetsAVent) {
     nlohmann::json result = {{"parts", nlohmann::json::array()}, {"mold", summary}};
     for (const nlohmann::json& e : entries) result["parts"].push_back({{"mold", e}});
     result["parts"][0]["mold"]["vents"] = {{r.pieces[0].vents[0].x(), r.pieces[0].vents[0].y(), r.pieces[0].vents[0].z()}};
-    const CheckItem item = checkMoldVents(result, dir);
+    std::vector<TriMesh> pieces;
+    ASSERT_EQ(readMoldPieces(result, dir, &pieces), "");
+    const CheckItem item = checkMoldVents(result, pieces);
     EXPECT_EQ(item.ok, mold == &r) << item.detail;
   }
 

@@ -42,6 +42,13 @@ bool isBackground(const std::array<int, 3>& p) {
   return std::abs(p[0] - bg.x()) <= 2 && std::abs(p[1] - bg.y()) <= 2 && std::abs(p[2] - bg.z()) <= 2;
 }
 
+/// Whether pixel p's hue (colour normalized by its sum) is nearer a's than b's.
+bool closer(const std::array<int, 3>& p, const Eigen::Vector3f& a, const Eigen::Vector3f& b) {
+  const Eigen::Vector3f q(p[0], p[1], p[2]);
+  const Eigen::Vector3f n = q / std::max(q.sum(), 1.0f);
+  return (n - a / a.sum()).norm() < (n - b / b.sum()).norm();
+}
+
 /// A sphere OBJ and a session labelling it into +z / -z halves, with a
 /// painted no-seam cap on the +x side; the camera looks from +x, z up.
 struct SphereSession {
@@ -95,11 +102,6 @@ TEST(Screenshot, SessionShowsPartsAndSeam) {
   const Png png = readPng(args.output);
   ASSERT_EQ(png.width, 160);
   const Eigen::Vector3f c0 = partColor(0), c1 = partColor(1);
-  auto closer = [](const std::array<int, 3>& p, const Eigen::Vector3f& a, const Eigen::Vector3f& b) {
-    const Eigen::Vector3f q(p[0], p[1], p[2]);
-    const Eigen::Vector3f n = q / std::max(q.sum(), 1.0f);
-    return (n - a / a.sum()).norm() < (n - b / b.sum()).norm();
-  };
   EXPECT_TRUE(closer(png.at(80, 40), c0, c1)) << "part 0 (+z) on top";
   EXPECT_TRUE(closer(png.at(80, 80), c1, c0)) << "part 1 (-z) below";
   int dark = 0;
@@ -130,11 +132,6 @@ TEST(Screenshot, MoldPiecesOfASessionComeApartExploded) {
   const Png png = readPng(args.output);
   ASSERT_EQ(png.height, 240);
   const Eigen::Vector3f c0 = partColor(0), c1 = partColor(1);
-  auto closer = [](const std::array<int, 3>& p, const Eigen::Vector3f& a, const Eigen::Vector3f& b) {
-    const Eigen::Vector3f q(p[0], p[1], p[2]);
-    const Eigen::Vector3f n = q / std::max(q.sum(), 1.0f);
-    return (n - a / a.sum()).norm() < (n - b / b.sum()).norm();
-  };
   int top = 0, bottom = 0, red = 0, middle = 0;
   for (int y = 0; y < png.height; ++y) {
     for (int x = 0; x < png.width; ++x) {

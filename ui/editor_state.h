@@ -31,6 +31,7 @@ struct EditorRequests {
   bool restart = false;        ///< new random labeling, then run
   bool deform = false;         ///< deform + remesh the current labeling
   bool makePieces = false;     ///< make the process's solids (and keep them up to date), show them
+  bool stopPieces = false;     ///< the pieces are hidden: stop keeping them up to date
   bool optionsChanged = false; ///< options edited: the worker re-plans what to recompute
   bool constraintsChanged = false;
   bool fitView = false;

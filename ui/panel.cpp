@@ -255,7 +255,7 @@ void viewSection(EditorState& s) {
   ImGui::Checkbox("deformed", &v.showDeformed);
   ImGui::SameLine();
   ImGui::BeginDisabled(!s.snapshot || !s.snapshot->pieces);
-  ImGui::Checkbox("pieces", &v.showPieces);
+  if (ImGui::Checkbox("pieces", &v.showPieces)) (v.showPieces ? s.requests.makePieces : s.requests.stopPieces) = true;
   ImGui::EndDisabled();
   ImGui::SliderFloat("exploded", &v.explode, 0.0f, 1.0f);
   for (const char* name : {"+x", "-x", "+y", "-y", "+z", "-z", "iso"}) {
@@ -433,7 +433,7 @@ bool applyShortcut(EditorState& s, int key, bool ctrl, bool shift) {
     case 'E': v.explode = v.explode > 0 ? 0.0f : 0.4f; break;
     case 'O':
       v.showPieces = !v.showPieces;
-      if (v.showPieces && (!s.snapshot || !s.snapshot->pieces)) s.requests.makePieces = true;
+      (v.showPieces ? s.requests.makePieces : s.requests.stopPieces) = true;
       break;
     case 'L': v.flatShading = !v.flatShading; break;
     case '\t': s.showPanel = !s.showPanel; break;
