@@ -451,11 +451,10 @@ void OptimizationWorker::loop() {
     // Any edit cancels this stage (the deformation it may need included), so painting never waits for it.
     Progress stageProgress = progress;
     stageProgress.cancel = &cancelPieces_;
-    if (!s.deformed || s.deformedLabels != s.solver->labels()) deformNow(stageProgress);
-    s.needPieces = false;
     std::optional<PipelineResult> result;
     timed("pieces", [&] { result = processResult(stageProgress); });
     publishPieces(*result);
+    s.needPieces = false;  // a deformation made on the way asks for pieces: these are they
     s.stage = s.converged ? "converged" : "idle";
   };
 

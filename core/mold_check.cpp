@@ -95,8 +95,12 @@ CheckItem checkMoldVents(const nlohmann::json& result, const std::vector<TriMesh
   return guarded("vents", [&]() -> CheckItem {
     const nlohmann::json summary = result.value("mold", nlohmann::json::object());
     const double wall = summary.is_object() ? summary.value("wall", 0.0) : 0.0;
+    // A piece's point-query tree is built only when a vent's probe falls in its bounding box.
+    std::vector<std::array<Vec3, 2>> boxes;
+    for (const TriMesh& p : pieces) boxes.push_back(boundingBox(p));
     std::vector<std::unique_ptr<SolidQuery>> queries(pieces.size());
     const auto inside = [&](size_t i, const Vec3& p) {
+      if ((p.array() < boxes[i][0].array()).any() || (p.array() > boxes[i][1].array()).any()) return false;
       if (!queries[i]) queries[i] = std::make_unique<SolidQuery>(pieces[i]);
       return queries[i]->contains(p);
     };
