@@ -5,15 +5,19 @@
 #include "core/height_field_solid.h"
 #include "core/mesh_io.h"
 #include "core/polygon_triangulation.h"
+#include "core/solid_query.h"
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <numeric>
 #include <optional>
+#include <queue>
 #include <tuple>
 #include <unordered_map>
 #include <unordered_set>
+
+#include <Eigen/SparseCholesky>
 
 #include <CGAL/Exact_predicates_exact_constructions_kernel.h>
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
@@ -123,12 +127,42 @@ std::vector<Vec2> interiorGrid(const std::vector<Vec2>& loop) {
   return out;
 }
 
+// Heights of a triangulation's interior vertices (indices n.. n+m-1, after
+// the n loop vertices whose heights are given) that make each the mean of its
+// neighbours: the discrete harmonic extension of the loop's heights.
+std::vector<double> harmonicHeights(const std::vector<Face>& faces, const std::vector<double>& loopHeight,
+                                    size_t interiorCount) {
+  const int n = static_cast<int>(loopHeight.size()), m = static_cast<int>(interiorCount);
+  if (m == 0) return {};
+  std::vector<Eigen::Triplet<double>> entries;
+  Eigen::VectorXd rhs = Eigen::VectorXd::Zero(m);
+  std::unordered_set<uint64_t> seen;
+  for (const Face& t : faces)
+    for (int k = 0; k < 3; ++k) {
+      const int a = t[k], b = t[(k + 1) % 3];
+      if (!seen.insert(edgeKey(a, b)).second) continue;
+      for (const auto& [i, j] : {std::pair{a, b}, std::pair{b, a}}) {
+        if (i < n) continue;  // a loop vertex: fixed
+        entries.emplace_back(i - n, i - n, 1.0);
+        if (j < n) rhs[i - n] += loopHeight[j];
+        else entries.emplace_back(i - n, j - n, -1.0);
+      }
+    }
+  Eigen::SparseMatrix<double> L(m, m);
+  L.setFromTriplets(entries.begin(), entries.end());
+  const Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> solver(L);
+  const Eigen::VectorXd h = solver.solve(rhs);
+  if (solver.info() != Eigen::Success) return std::vector<double>(m, 0.0);
+  return {h.data(), h.data() + m};
+}
+
 // How a loop is closed: triangulated in its own best plane, triangulated in
 // the plane normal to the part's direction (closer to the surface where the
-// seam follows a layer), or fanned around its centre. (Leaving out the faces
+// seam follows a layer), all loops at once by an inward copy of the part
+// (offsetClosedPart), or fanned around its centre. (Leaving out the faces
 // along a seam that lie beyond its cap was tried: on bimba it ate half of
 // small pieces and fixed none of the large ones.)
-enum class CapStyle { kLoopPlane, kDirectionPlane, kFan };
+enum class CapStyle { kLoopPlane, kDirectionPlane, kOffset, kFan };
 
 // Centre and outward unit normal (opposite the Newell normal, see closeLoop) of a loop's best plane.
 std::pair<Vec3, Vec3> loopPlane(const TriMesh& part, const std::vector<int>& loop) {
@@ -180,18 +214,13 @@ Cap closeLoop(const TriMesh& part, const std::vector<int>& loop, int firstExtraI
       for (const Face& t : faces)
         for (int k = 0; k < 3; ++k) clash = clash || chordInPart(t[k], t[(k + 1) % 3]);
       if (faces.size() == n - 2 + 2 * inner.size() && !clash) {
-        // Interior points follow the loop's heights (inverse-distance
-        // weights): a non-flat seam gets a cap that bends with it instead of
-        // long flat triangles that cut the surface next to the loop.
-        for (const Vec2& p : inner) {
-          double sum = 0.0, weights = 0.0;
-          for (size_t i = 0; i < n; ++i) {
-            const double wgt = 1.0 / std::max((points[i] - p).squaredNorm(), 1e-300);
-            sum += wgt * height[i];
-            weights += wgt;
-          }
-          cap.extra.push_back(centre + p.x() * u + p.y() * w + (sum / weights) * plane);
-        }
+        // Interior points follow the loop's heights, harmonically over the
+        // triangulation: a non-flat seam gets a smooth cap that bends with it
+        // (a graph over the plane, so it cannot cross itself) instead of long
+        // flat triangles that cut the surface next to the loop.
+        const std::vector<double> lifted = harmonicHeights(faces, height, inner.size());
+        for (size_t k = 0; k < inner.size(); ++k)
+          cap.extra.push_back(centre + inner[k].x() * u + inner[k].y() * w + lifted[k] * plane);
         const auto vertex = [&](int i) { return i < static_cast<int>(n) ? loop[i] : firstExtraIndex + i - static_cast<int>(n); };
         for (const Face& t : faces) cap.faces.push_back({vertex(t[0]), vertex(t[1]), vertex(t[2])});
         triangulated = true;
@@ -211,6 +240,204 @@ Cap closeLoop(const TriMesh& part, const std::vector<int>& loop, int firstExtraI
   return cap;
 }
 
+double meshArea(const TriMesh& m) {
+  double a = 0.0;
+  for (int f = 0; f < m.numFaces(); ++f) a += faceArea(m, f);
+  return a;
+}
+
+// `part` with each chord (an inner edge whose two ends lie on the boundary)
+// split at its midpoint, the faces beside it fanned from that point.
+TriMesh chordsSplit(const TriMesh& part, const std::vector<char>& onBoundary) {
+  std::unordered_map<uint64_t, int> uses;
+  uses.reserve(part.F.size() * 3);
+  for (const Face& t : part.F)
+    for (int k = 0; k < 3; ++k) ++uses[edgeKey(t[k], t[(k + 1) % 3])];
+  TriMesh out;
+  out.V = part.V;
+  std::unordered_map<uint64_t, int> midpoint;
+  for (const Face& t : part.F)
+    for (int k = 0; k < 3; ++k) {
+      const int a = t[k], b = t[(k + 1) % 3];
+      const uint64_t key = edgeKey(a, b);
+      if (uses[key] == 2 && onBoundary[a] && onBoundary[b] && !midpoint.count(key)) {
+        midpoint[key] = out.numVertices();
+        out.V.push_back(0.5 * (part.V[a] + part.V[b]));
+      }
+    }
+  for (const Face& t : part.F) {
+    std::vector<int> polygon;  // the face's corners with its chords' midpoints between them
+    int start = -1;
+    for (int k = 0; k < 3; ++k) {
+      polygon.push_back(t[k]);
+      const auto it = midpoint.find(edgeKey(t[k], t[(k + 1) % 3]));
+      if (it == midpoint.end()) continue;
+      start = static_cast<int>(polygon.size());
+      polygon.push_back(it->second);
+    }
+    if (start < 0) {
+      out.F.push_back(t);
+      continue;
+    }
+    const int n = static_cast<int>(polygon.size());
+    if (n == 6) {  // all three edges split: the midpoint triangle and three corners
+      out.F.push_back({polygon[0], polygon[1], polygon[5]});
+      out.F.push_back({polygon[2], polygon[3], polygon[1]});
+      out.F.push_back({polygon[4], polygon[5], polygon[3]});
+      out.F.push_back({polygon[1], polygon[3], polygon[5]});
+      continue;
+    }
+    // A fan from a midpoint: no triangle has it and its own edge's two ends.
+    for (int i = 1; i + 1 < n; ++i)
+      out.F.push_back({polygon[start], polygon[(start + i) % n], polygon[(start + i + 1) % n]});
+  }
+  return out;
+}
+
+// Per vertex of `part`, the shortest path along its edges to a boundary
+// vertex (Dijkstra from all of them at once).
+std::vector<double> distanceToBoundary(const TriMesh& part, const std::vector<char>& onBoundary,
+                                       const std::vector<std::vector<int>>& neighbours) {
+  std::vector<double> dist(part.V.size(), std::numeric_limits<double>::infinity());
+  using Entry = std::pair<double, int>;
+  std::priority_queue<Entry, std::vector<Entry>, std::greater<>> queue;
+  for (size_t v = 0; v < part.V.size(); ++v)
+    if (onBoundary[v]) dist[v] = 0.0, queue.emplace(0.0, static_cast<int>(v));
+  while (!queue.empty()) {
+    const auto [d, v] = queue.top();
+    queue.pop();
+    if (d > dist[v]) continue;
+    for (const int w : neighbours[v]) {
+      const double through = d + (part.V[w] - part.V[v]).norm();
+      if (through < dist[w]) dist[w] = through, queue.emplace(through, w);
+    }
+  }
+  return dist;
+}
+
+// Sec 8.5 assumes flat seams; a thin, curved sheet or a tube split along its
+// length has none, and every planar cap cuts through it. Its cap is then a
+// copy of the part moved inward by `fraction` of the solid's thickness under
+// each vertex (a ray along the inward normal into `whole`), sharing the
+// part's boundary: a thinner piece, which still prints but does not meet its
+// neighbour on a common face. Below a half, as a tube's half-thickness is its
+// radius, where the copy would fold. Empty when a normal is undefined.
+TriMesh offsetClosedPart(const TriMesh& shaved, const SolidQuery& whole, double fraction) {
+  std::vector<char> onBoundary(shaved.V.size(), 0);
+  for (const auto& edge : boundaryEdges(shaved)) onBoundary[edge[0]] = onBoundary[edge[1]] = 1;
+  TriMesh part = chordsSplit(shaved, onBoundary);
+  onBoundary.resize(part.V.size(), 0);
+  const size_t n = part.V.size();
+  std::vector<Vec3> normal(n, Vec3::Zero());
+  std::vector<std::vector<int>> neighbours(n);
+  for (const Face& t : part.F) {
+    const Vec3 area = (part.V[t[1]] - part.V[t[0]]).cross(part.V[t[2]] - part.V[t[0]]);
+    for (int k = 0; k < 3; ++k) {
+      normal[t[k]] += area;
+      neighbours[t[k]].push_back(t[(k + 1) % 3]);
+    }
+  }
+  for (Vec3& nv : normal) {
+    if (!(nv.norm() > 0.0)) return {};
+    nv.normalize();
+  }
+  // Scan noise tilts single normals; the copy moves along smoothed ones, or
+  // neighbouring vertices moving apart at an angle would cross.
+  for (int round = 0; round < 4; ++round) {
+    std::vector<Vec3> next = normal;
+    for (size_t v = 0; v < n; ++v) {
+      for (const int w : neighbours[v]) next[v] += normal[w];
+      if (next[v].norm() > 0.0) next[v].normalize();
+    }
+    normal = std::move(next);
+  }
+  // Smoothing may tilt a direction out from under one of the vertex's own
+  // faces (at a crease); the copy would then poke through that face at any
+  // depth. Turn it towards the worst face until it lies under all of them.
+  std::vector<std::vector<Vec3>> faceUnits(n);
+  for (const Face& t : part.F) {
+    const Vec3 unit = (part.V[t[1]] - part.V[t[0]]).cross(part.V[t[2]] - part.V[t[0]]).normalized();
+    for (const int v : t) faceUnits[v].push_back(unit);
+  }
+  for (size_t v = 0; v < n; ++v) {
+    for (int step = 0; step < 16 && !faceUnits[v].empty(); ++step) {
+      const Vec3* worst = &faceUnits[v][0];
+      for (const Vec3& f : faceUnits[v])
+        if (f.dot(normal[v]) < worst->dot(normal[v])) worst = &f;
+      if (worst->dot(normal[v]) >= 0.2) break;
+      normal[v] = (normal[v] + 0.5 * *worst).normalized();
+    }
+  }
+  // The cap leaves the rim no steeper than 1 in 2 (depth <= half the
+  // distance along the part's edges to the boundary) and stays above the
+  // centres of curvature (depth <= half the radius where the part is convex):
+  // deeper, the copy would fold over itself.
+  const std::vector<double> rim = distanceToBoundary(part, onBoundary, neighbours);
+  const auto box = whole.box();
+  const double lift = 1e-6 * (box[1] - box[0]).norm();
+  std::vector<double> half(n, 0.0), offset(n, 0.0);
+  for (size_t v = 0; v < n; ++v) {
+    if (onBoundary[v]) continue;
+    const double thickness = whole.rayDistance(part.V[v] - lift * normal[v], -normal[v]);
+    double curvature = 0.0;  // of the part's convex bending at v
+    for (const int w : neighbours[v]) {
+      const Vec3 step = part.V[w] - part.V[v];
+      const double turn = (normal[v] - normal[w]).dot(-step);  // > 0 where the normals spread outward
+      if (step.squaredNorm() > 0.0 && turn > 0.0) curvature = std::max(curvature, turn / step.squaredNorm());
+    }
+    // A ray that escapes (a self-intersecting or leaky input) leaves the other two bounds.
+    half[v] = std::min({fraction * thickness, 0.5 * rim[v], curvature > 0.0 ? 0.5 / curvature : rim[v]});
+    offset[v] = half[v];
+  }
+  // A few smoothing rounds, never deeper than at the start: a
+  // vertex whose ray grazes a fold would otherwise pull its cap to a spike.
+  for (int round = 0; round < 5; ++round) {
+    std::vector<double> next = offset;
+    for (size_t v = 0; v < n; ++v) {
+      if (onBoundary[v] || neighbours[v].empty()) continue;
+      double mean = 0.0;
+      for (const int w : neighbours[v]) mean += offset[w];
+      next[v] = std::min(half[v], 0.5 * (offset[v] + mean / neighbours[v].size()));
+    }
+    offset = std::move(next);
+  }
+  // The copy, and where it crosses itself or the part (CGAL, exact
+  // predicates), those cap vertices and their neighbours lifted halfway back
+  // to the part, until nothing crosses. A crossing of the part with itself
+  // (a self-intersecting input) no offset can mend.
+  const int partFaces = part.numFaces();
+  TriMesh solid = part;
+  std::vector<int> copy(n);
+  for (size_t v = 0; v < n; ++v) {
+    copy[v] = static_cast<int>(onBoundary[v] ? v : solid.V.size());
+    if (!onBoundary[v]) solid.V.push_back(part.V[v]);
+  }
+  for (const Face& t : part.F) solid.F.push_back({copy[t[0]], copy[t[2]], copy[t[1]]});
+  using Inexact = CGAL::Surface_mesh<CGAL::Exact_predicates_inexact_constructions_kernel::Point_3>;
+  for (int round = 0; round < 12; ++round) {
+    for (size_t v = 0; v < n; ++v)
+      if (!onBoundary[v]) solid.V[copy[v]] = part.V[v] - offset[v] * normal[v];
+    const Inexact mesh = toSurfaceMesh<Inexact>(solid);
+    std::vector<std::pair<Inexact::Face_index, Inexact::Face_index>> crossings;
+    CGAL::Polygon_mesh_processing::self_intersections(mesh, std::back_inserter(crossings));
+    if (crossings.empty()) break;
+    std::vector<char> lift(n, 0);
+    for (const auto& pair : crossings) {
+      const int f = static_cast<int>(pair.first), g = static_cast<int>(pair.second);
+      if (f < partFaces && g < partFaces) return solid;  // the part itself: the solid check will say so
+      for (const int c : {f, g})
+        if (c >= partFaces)
+          for (const int v : part.F[c - partFaces]) {
+            lift[v] = 1;
+            for (const int w : neighbours[v]) lift[w] = 1;
+          }
+    }
+    for (size_t v = 0; v < n; ++v)
+      if (lift[v]) offset[v] *= 0.5;
+  }
+  return solid;
+}
+
 // Better orientation: less support area, then fewer islands, then more on the plate.
 bool lessSupport(const SupportReport& a, const SupportReport& b) {
   const double scale = 1e-9 * std::max({a.supportArea, b.supportArea, a.baseArea, b.baseArea, 1e-300});
@@ -219,8 +446,11 @@ bool lessSupport(const SupportReport& a, const SupportReport& b) {
   return a.baseArea > b.baseArea + scale;
 }
 
-// The part closed by a cap on each boundary loop; fills the cap fields of `piece`.
-TriMesh closedPart(const TriMesh& part, CapStyle style, PrintPiece& piece, std::vector<Vec3>& capNormals) {
+// The part closed by a cap on each boundary loop (kOffset: by one copy
+// moved inward by `offsetFraction` of the thickness, which needs `whole`);
+// fills the cap fields of `piece`.
+TriMesh closedPart(const TriMesh& part, CapStyle style, const SolidQuery* whole, double offsetFraction,
+                   PrintPiece& piece, std::vector<Vec3>& capNormals) {
   TriMesh solid = part;
   piece.earsRemoved = removeEars(solid);
   const TriMesh shaved = solid;
@@ -234,6 +464,19 @@ TriMesh closedPart(const TriMesh& part, CapStyle style, PrintPiece& piece, std::
   const std::vector<std::vector<int>> loops = boundaryLoops(shaved);
   if (loops.empty() && !boundaryEdges(shaved).empty())
     piece.problem = "two boundary loops touch at a vertex: the part cannot be closed";
+  if (style == CapStyle::kOffset) {
+    for (const std::vector<int>& loop : loops) {
+      const auto [centre, normal] = loopPlane(shaved, loop);
+      for (const int v : loop) piece.capFlatness = std::max(piece.capFlatness, std::abs((shaved.V[v] - centre).dot(normal)));
+      if (normal.norm() > 0.0) capNormals.push_back(normal);
+    }
+    piece.caps = static_cast<int>(loops.size());
+    if (loops.empty() || !whole) return {};
+    solid = offsetClosedPart(shaved, *whole, offsetFraction);
+    if (solid.F.empty()) return {};
+    piece.capArea = meshArea(solid) - meshArea(shaved);
+    return solid;
+  }
   for (const std::vector<int>& loop : loops) {
     const Cap cap = closeLoop(shaved, loop, solid.numVertices(), partEdges, style, piece.direction);
     solid.V.insert(solid.V.end(), cap.extra.begin(), cap.extra.end());
@@ -270,37 +513,53 @@ void placePiece(const TriMesh& solid, const std::vector<Vec3>& capNormals, const
   piece.support = printSupport(piece.solid, Vec3::UnitZ(), settings);
 }
 
-// The part closed and placed with the first cap style that gives a valid solid.
-PrintPiece closedPiece(const TriMesh& part, const Vec3& direction, const PrintSettings& settings) {
-  // A cap triangulated in its loop's plane can cut through the part where the
-  // seam is far from flat; then the other styles, the first valid solid wins.
-  PrintPiece first;
-  for (const CapStyle style : {CapStyle::kLoopPlane, CapStyle::kDirectionPlane, CapStyle::kFan}) {
-    PrintPiece piece;
-    piece.direction = direction.normalized();
-    std::vector<Vec3> capNormals;
-    placePiece(closedPart(part, style, piece, capNormals), capNormals, settings, piece);
-    if (style == CapStyle::kLoopPlane) {
-      if (piece.solidCheck.ok() || piece.caps == 0) return piece;
-      first = std::move(piece);
-      continue;
-    }
-    if (!piece.solidCheck.ok()) continue;
-    piece.problem = style == CapStyle::kFan
-                        ? "the flat caps cut through the part; closed by fans around the loops' centres"
-                        : "the caps in the loops' planes cut through the part; triangulated normal to its direction instead";
-    return piece;
-  }
-  return first;  // every style fails the solid check: report the first
-}
-
 using ExactKernel = CGAL::Exact_predicates_exact_constructions_kernel;
 using ExactMesh = CGAL::Surface_mesh<ExactKernel::Point_3>;
 
-double meshArea(const TriMesh& m) {
-  double a = 0.0;
-  for (int f = 0; f < m.numFaces(); ++f) a += faceArea(m, f);
-  return a;
+// The part closed and placed with the first cap style that gives a valid
+// solid; `whole` (may be null) offers the offset cap.
+PrintPiece closedPiece(const TriMesh& part, const Vec3& direction, const PrintSettings& settings,
+                       const SolidQuery* whole) {
+  // A cap triangulated in its loop's plane can cut through the part where the
+  // seam is far from flat; then the other styles, the first valid solid wins.
+  PrintPiece first;
+  // The offset cap goes as deep as it can without folding where the part is convex.
+  constexpr std::pair<CapStyle, double> kAttempts[] = {{CapStyle::kLoopPlane, 0.0},  {CapStyle::kDirectionPlane, 0.0},
+                                                       {CapStyle::kOffset, 0.4},     {CapStyle::kOffset, 0.25},
+                                                       {CapStyle::kOffset, 0.1},     {CapStyle::kFan, 0.0}};
+  // A planar style whose loop had to be fanned (closedPart notes it in
+  // `problem`) is valid but may enclose far more than the part: it is kept
+  // only in case the offset cap fails too.
+  std::optional<PrintPiece> fanned;
+  for (const auto& [style, fraction] : kAttempts) {
+    if (style == CapStyle::kOffset && !whole) continue;
+    if (style == CapStyle::kFan && fanned) break;
+    PrintPiece piece;
+    piece.direction = direction.normalized();
+    std::vector<Vec3> capNormals;
+    const TriMesh solid = closedPart(part, style, whole, fraction, piece, capNormals);
+    if (solid.F.empty()) continue;  // no offset cap (an undefined normal)
+    placePiece(solid, capNormals, settings, piece);
+    const bool planar = style == CapStyle::kLoopPlane || style == CapStyle::kDirectionPlane;
+    if (style == CapStyle::kLoopPlane && !piece.solidCheck.ok()) first = piece;
+    if (piece.caps == 0) return piece;
+    if (!piece.solidCheck.ok()) continue;
+    if (planar && !piece.problem.empty() && whole) {
+      if (!fanned) fanned = std::move(piece);
+      continue;
+    }
+    if (style == CapStyle::kLoopPlane) return piece;
+    if (!piece.problem.empty()) return piece;  // fanned, and nothing better on offer
+    piece.problem = style == CapStyle::kFan ? "the flat caps cut through the part; closed by fans around the loops' centres"
+                    : style == CapStyle::kOffset
+                        ? "the flat caps cut through the part; closed by a copy of it moved inward by " +
+                              std::to_string(static_cast<int>(std::lround(100 * fraction))) +
+                              "% of the model's thickness (a thinner piece that does not meet its neighbours on a face)"
+                        : "the caps in the loops' planes cut through the part; triangulated normal to its direction instead";
+    return piece;
+  }
+  if (fanned) return std::move(*fanned);
+  return first;  // every style fails the solid check: report the loop-plane caps'
 }
 
 // The vertex-connected component of each face of `m` (the clip result
@@ -512,7 +771,7 @@ std::optional<PrintPiece> clippedPiece(const TriMesh& whole, const TriMesh& part
 // Clipped (near the seams or by whole planes, the valid one needing less
 // support) when `whole` is given and that works, else capped.
 PrintPiece printPiece(const TriMesh& part, const PartSeams& own, const Vec3& direction, const PrintSettings& settings,
-                      const TriMesh* whole, const std::vector<std::pair<Vec3, Vec3>>& seams) {
+                      const TriMesh* whole, const SolidQuery* query, const std::vector<std::pair<Vec3, Vec3>>& seams) {
   const bool open = !boundaryEdges(part).empty();
   std::string why = "the input is not a closed solid free of self-intersections";
   std::optional<PrintPiece> chosen;
@@ -527,10 +786,14 @@ PrintPiece printPiece(const TriMesh& part, const PartSeams& own, const Vec3& dir
     if (!chosen || lessSupport(piece->support, chosen->support)) chosen = std::move(piece);
   }
   if (!chosen) {
-    chosen = closedPiece(part, direction, settings);
+    chosen = closedPiece(part, direction, settings, query);
     chosen->method = "capped";
     if (open) chosen->problem = "not clipped: " + why + (chosen->problem.empty() ? "" : "; " + chosen->problem);
   }
+  using Inexact = CGAL::Surface_mesh<CGAL::Exact_predicates_inexact_constructions_kernel::Point_3>;
+  if (!chosen->solidCheck.ok() && CGAL::Polygon_mesh_processing::does_self_intersect(toSurfaceMesh<Inexact>(part)))
+    chosen->problem += std::string(chosen->problem.empty() ? "" : "; ") +
+                       "the part's own surface intersects itself (the input does there), which no cap mends";
   chosen->overhangFaces = printSupport(part, direction, settings).supportFaces;
   return std::move(*chosen);
 }
@@ -557,10 +820,14 @@ PrintResult printParts(const std::vector<TriMesh>& parts, const std::vector<Vec3
   result.settings = settings;
   result.pieces.resize(parts.size());
   progress.report("print", 0.0);
-  // Clipping needs the whole input as a valid solid: closed, no self-intersections.
+  // Clipping needs the whole input as a valid solid: closed, no
+  // self-intersections; the offset caps' rays need it closed.
   using Inexact = CGAL::Surface_mesh<CGAL::Exact_predicates_inexact_constructions_kernel::Point_3>;
+  const bool closedInput = !whole.F.empty() && boundaryEdges(whole).empty();
   const bool solidInput =
-      boundaryEdges(whole).empty() && !CGAL::Polygon_mesh_processing::does_self_intersect(toSurfaceMesh<Inexact>(whole));
+      closedInput && !CGAL::Polygon_mesh_processing::does_self_intersect(toSurfaceMesh<Inexact>(whole));
+  std::optional<SolidQuery> query;
+  if (closedInput) query.emplace(whole);
   std::vector<PartSeams> own;
   std::vector<std::pair<Vec3, Vec3>> seams;  // every part's loops' planes
   for (const TriMesh& part : parts) {
@@ -570,7 +837,8 @@ PrintResult printParts(const std::vector<TriMesh>& parts, const std::vector<Vec3
   // Serial: CGAL's lazy exact kernel, which the clipping uses, is not thread-safe.
   for (size_t i = 0; i < parts.size(); ++i) {
     progress.checkCancel();
-    result.pieces[i] = printPiece(parts[i], own[i], directions[i], settings, solidInput ? &whole : nullptr, seams);
+    result.pieces[i] = printPiece(parts[i], own[i], directions[i], settings, solidInput ? &whole : nullptr,
+                                  closedInput ? &query.value() : nullptr, seams);
     progress.report("print", double(i + 1) / parts.size());
   }
   return result;

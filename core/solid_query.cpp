@@ -9,7 +9,9 @@
 #include <CGAL/Side_of_triangle_mesh.h>
 #include <CGAL/Surface_mesh.h>
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace parting {
 namespace {
@@ -41,6 +43,20 @@ double SolidQuery::distance(const Vec3& p) const { return std::sqrt(impl_->tree.
 Vec3 SolidQuery::closestPoint(const Vec3& p) const {
   const Kernel::Point_3 q = impl_->tree.closest_point(point(p));
   return {q.x(), q.y(), q.z()};
+}
+
+double SolidQuery::rayDistance(const Vec3& origin, const Vec3& direction) const {
+  const Kernel::Ray_3 ray(point(origin), Kernel::Vector_3(direction.x(), direction.y(), direction.z()));
+  const auto hit = impl_->tree.first_intersection(ray);
+  if (!hit) return std::numeric_limits<double>::infinity();
+  // A ray meets a triangle in a point, or in a segment when it runs in its plane: the segment's nearer end.
+  double best = std::numeric_limits<double>::infinity();
+  const auto distanceTo = [&](const Kernel::Point_3& q) {
+    best = std::min(best, std::sqrt(CGAL::squared_distance(point(origin), q)));
+  };
+  if (const auto* p = boost::get<Kernel::Point_3>(&hit->first)) distanceTo(*p);
+  if (const auto* s = boost::get<Kernel::Segment_3>(&hit->first)) distanceTo(s->source()), distanceTo(s->target());
+  return best;
 }
 
 }  // namespace parting

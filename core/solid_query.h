@@ -1,7 +1,8 @@
 // Point queries on a closed triangle mesh: inside or not (CGAL's
-// Side_of_triangle_mesh, exact predicates), distance and closest point
-// (one AABB tree). The mold's key placement and `parting check`'s key item
-// ask them; the CGAL types stay in the .cpp.
+// Side_of_triangle_mesh, exact predicates), distance, closest point and the
+// first hit along a ray (one AABB tree). The mold's key placement, `parting
+// check`'s key item and the print pieces' offset caps ask them; the CGAL
+// types stay in the .cpp.
 #pragma once
 
 #include "core/mesh.h"
@@ -22,6 +23,9 @@ class SolidQuery {
   bool contains(const Vec3& p) const;
   double distance(const Vec3& p) const;
   Vec3 closestPoint(const Vec3& p) const;
+  /// Distance from `origin` along the unit `direction` to the first surface
+  /// point, infinity when the ray leaves without a hit.
+  double rayDistance(const Vec3& origin, const Vec3& direction) const;
   /// The mesh's bounding box {min, max}.
   const std::array<Vec3, 2>& box() const { return box_; }
   /// `p` within `margin` of the bounding box.

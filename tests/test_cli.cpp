@@ -220,9 +220,10 @@ TEST(Cli, MoldProcessOnARealMesh) {
 // directions yields one that does, and the run says how many rounds it took.
 TEST(Cli, PrintProcessOnARealMeshTellsTheTruth) {
   // Sec 8.5 on a scan: every part keeps Eq. 17 along its direction, every
-  // support figure in result.json is what the written piece needs, and a
-  // piece that is not a valid solid (caps of very uneven seams can cut the
-  // part) is named in the summary and fails the run with exit 1.
+  // support figure in result.json is what the written piece needs, and every
+  // piece is a valid solid (one of spot's seams is far from flat: its piece
+  // is closed by an inward copy of the part). A piece that is not would be
+  // named in the summary and fail the run with exit 1.
   const auto mesh = test::sharedMesh("spot.ply");
   if (!mesh) GTEST_SKIP() << "../shared/meshes/spot.ply not present";
   const std::string dir = test::scratchDir("cli_print");
@@ -242,6 +243,7 @@ TEST(Cli, PrintProcessOnARealMeshTellsTheTruth) {
     allSolid = allSolid && print["solid_check"]["ok"].get<bool>();
   }
   EXPECT_EQ(rc == 0, allSolid) << output;
+  EXPECT_TRUE(allSolid) << output;
   if (!allSolid) EXPECT_NE(output.find("SOLID CHECK FAILED"), std::string::npos) << output;
   test::runCommand(exe() + " check '" + *mesh + "' '" + dir + "/out' --json > '" + dir + "/check.json'");
   std::ifstream c(dir + "/check.json");

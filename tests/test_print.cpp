@@ -73,6 +73,53 @@ SegmentationProblem planarProblem(const TriMesh& m, const MeshTopology& topology
   return problem;
 }
 
+// Half a torus (tube of radius r swept at radius R over theta in [0, pi]),
+// closed by flat discs at its ends, and its outer half: the faces whose
+// normals point away from the torus' axis, a part whose seam (half-circles
+// along the tube's top and bottom, joined by the ends' semicircles) bends
+// out of every plane.
+struct BentTube {
+  TriMesh whole, outer;
+};
+
+BentTube makeBentTube(int along, int around, double R, double r) {
+  BentTube t;
+  TriMesh& m = t.whole;
+  for (int i = 0; i <= along; ++i)
+    for (int j = 0; j < around; ++j) {
+      const double theta = 1.5 * M_PI * i / along, psi = 2.0 * M_PI * j / around;
+      m.V.push_back({(R + r * std::cos(psi)) * std::cos(theta), (R + r * std::cos(psi)) * std::sin(theta), r * std::sin(psi)});
+    }
+  const auto at = [&](int i, int j) { return i * around + (j % around); };
+  std::vector<char> outer;
+  for (int i = 0; i < along; ++i)
+    for (int j = 0; j < around; ++j) {
+      m.F.push_back({at(i, j), at(i + 1, j), at(i + 1, j + 1)});
+      m.F.push_back({at(i, j), at(i + 1, j + 1), at(i, j + 1)});
+      const bool away = std::cos(2.0 * M_PI * (j + 0.5) / around) > 0.0;
+      outer.insert(outer.end(), {static_cast<char>(away), static_cast<char>(away)});
+    }
+  const int start = m.numVertices(), end = start + 1;
+  m.V.push_back({R, 0, 0});
+  m.V.push_back({0, -R, 0});
+  for (int j = 0; j < around; ++j) {
+    m.F.push_back({start, at(0, j), at(0, j + 1)});
+    m.F.push_back({end, at(along, j + 1), at(along, j)});
+    outer.insert(outer.end(), {0, 0});
+  }
+  std::vector<int> index(m.V.size(), -1);
+  for (int f = 0; f < m.numFaces(); ++f) {
+    if (!outer[f]) continue;
+    Face face = m.F[f];
+    for (int& v : face) {
+      if (index[v] < 0) index[v] = t.outer.numVertices(), t.outer.V.push_back(m.V[v]);
+      v = index[v];
+    }
+    t.outer.F.push_back(face);
+  }
+  return t;
+}
+
 }  // namespace
 
 TEST(Print, SetsKeepEq17AndThePlate) {
@@ -239,4 +286,44 @@ TEST(Print, BadOptionsAreRefused) {
   o.overhangAngle = 45.0;
   o.baseTolerance = -1.0;
   EXPECT_THROW(validatePrintOptions(o), InputError);
+}
+
+TEST(Print, ACurvedSeamIsClosedByAnInwardCopyOfThePart) {
+  // The outer half of a three-quarter torus: its seam projects onto no plane
+  // as a simple polygon. Without the whole solid only a fan around the
+  // seam's centre closes it, a valid solid far larger than the tube; with
+  // the whole, the piece is closed by a copy of the part moved inward (less
+  // than half the tube's thickness).
+  const BentTube tube = makeBentTube(48, 24, 2.0, 0.6);
+  ASSERT_TRUE(checkSolid(tube.whole).ok()) << checkSolid(tube.whole).problem;
+  // Make the whole self-intersect (a second, crossing copy far away), so the
+  // pieces are capped rather than clipped from it, and only its rays serve.
+  TriMesh crossing = tube.whole;
+  for (const TriMesh& box : {test::makeBox(1, 1, 1), test::makeBox(1, 1, 1)}) {
+    const int base = crossing.numVertices();
+    const Vec3 shift = crossing.numVertices() == tube.whole.numVertices() ? Vec3(10, 0, 0) : Vec3(10.5, 0.5, 0.5);
+    for (const Vec3& v : box.V) crossing.V.push_back(v + shift);
+    for (const Face& f : box.F) crossing.F.push_back({f[0] + base, f[1] + base, f[2] + base});
+  }
+  const Vec3 up(1, 0, 0);  // radially outward at theta = 0; the part need not print well, only close
+  const PrintResult without = printParts({tube.outer}, {up}, settings(), TriMesh{});
+  ASSERT_EQ(without.pieces.size(), 1u);
+  const double half = 0.5 * checkSolid(tube.whole).volume;
+  EXPECT_NE(without.pieces[0].problem.find("fan"), std::string::npos) << without.pieces[0].problem;
+  EXPECT_GT(without.pieces[0].solidCheck.volume, 2.0 * half) << "the fan spans the torus' hole";
+
+  const PrintResult with = printParts({tube.outer}, {up}, settings(), crossing);
+  ASSERT_EQ(with.pieces.size(), 1u);
+  const PrintPiece& p = with.pieces[0];
+  EXPECT_TRUE(p.solidCheck.ok()) << p.solidCheck.problem;
+  EXPECT_EQ(p.method, "capped");
+  EXPECT_NE(p.problem.find("moved inward"), std::string::npos) << p.problem;
+  EXPECT_EQ(p.caps, 1);
+  // Thinner than half the tube (the outer half, cut at most 40% deep), but solid.
+  EXPECT_GT(p.solidCheck.volume, 0.1 * half);
+  EXPECT_LT(p.solidCheck.volume, half);
+  // The part's surface is all there, but for its corner ears: its faces
+  // twice over (the copy), plus those the chords' splits added.
+  EXPECT_LE(p.earsRemoved, 4);
+  EXPECT_GE(p.solid.numFaces(), 2 * (tube.outer.numFaces() - p.earsRemoved));
 }
