@@ -414,13 +414,16 @@ TriMesh offsetClosedPart(const TriMesh& shaved, const SolidQuery& whole, double 
   }
   for (const Face& t : part.F) solid.F.push_back({copy[t[0]], copy[t[2]], copy[t[1]]});
   using Inexact = CGAL::Surface_mesh<CGAL::Exact_predicates_inexact_constructions_kernel::Point_3>;
-  for (int round = 0; round < 12; ++round) {
+  size_t before = std::numeric_limits<size_t>::max();
+  for (int round = 0, stalled = 0; round < 12 && stalled < 3; ++round) {
     for (size_t v = 0; v < n; ++v)
       if (!onBoundary[v]) solid.V[copy[v]] = part.V[v] - offset[v] * normal[v];
     const Inexact mesh = toSurfaceMesh<Inexact>(solid);
     std::vector<std::pair<Inexact::Face_index, Inexact::Face_index>> crossings;
     CGAL::Polygon_mesh_processing::self_intersections(mesh, std::back_inserter(crossings));
     if (crossings.empty()) break;
+    stalled = crossings.size() < before ? 0 : stalled + 1;  // crossings at a crease of the input itself stay
+    before = crossings.size();
     std::vector<char> lift(n, 0);
     for (const auto& pair : crossings) {
       const int f = static_cast<int>(pair.first), g = static_cast<int>(pair.second);
@@ -559,7 +562,9 @@ PrintPiece closedPiece(const TriMesh& part, const Vec3& direction, const PrintSe
     return piece;
   }
   if (fanned) return std::move(*fanned);
-  return first;  // every style fails the solid check: report the loop-plane caps'
+  // Every style fails the solid check: report the loop-plane caps'.
+  if (whole) first.problem += std::string(first.problem.empty() ? "" : "; ") + "an inward copy of the part still crosses itself";
+  return first;
 }
 
 // The vertex-connected component of each face of `m` (the clip result
