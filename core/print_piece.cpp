@@ -320,8 +320,9 @@ std::vector<double> distanceToBoundary(const TriMesh& part, const std::vector<ch
 // copy of the part moved inward by `fraction` of the solid's thickness under
 // each vertex (a ray along the inward normal into `whole`), sharing the
 // part's boundary: a thinner piece, which still prints but does not meet its
-// neighbour on a common face. Below a half, as a tube's half-thickness is its
-// radius, where the copy would fold. Empty when a normal is undefined.
+// neighbour on a common face. `fraction` stays below a half: a tube's
+// half-thickness is its radius, where the copy would collapse onto the axis.
+// Empty when a normal is undefined.
 TriMesh offsetClosedPart(const TriMesh& shaved, const SolidQuery& whole, double fraction) {
   std::vector<char> onBoundary(shaved.V.size(), 0);
   for (const auto& edge : boundaryEdges(shaved)) onBoundary[edge[0]] = onBoundary[edge[1]] = 1;
@@ -526,7 +527,7 @@ PrintPiece closedPiece(const TriMesh& part, const Vec3& direction, const PrintSe
   // A cap triangulated in its loop's plane can cut through the part where the
   // seam is far from flat; then the other styles, the first valid solid wins.
   PrintPiece first;
-  // The offset cap goes as deep as it can without folding where the part is convex.
+  // The offset cap is tried at decreasing depths.
   constexpr std::pair<CapStyle, double> kAttempts[] = {{CapStyle::kLoopPlane, 0.0},  {CapStyle::kDirectionPlane, 0.0},
                                                        {CapStyle::kOffset, 0.4},     {CapStyle::kOffset, 0.25},
                                                        {CapStyle::kOffset, 0.1},     {CapStyle::kFan, 0.0}};
