@@ -354,20 +354,37 @@ TriMesh offsetClosedPart(const TriMesh& shaved, const SolidQuery& whole, double 
   }
   // Smoothing may tilt a direction out from under one of the vertex's own
   // faces (at a crease); the copy would then poke through that face at any
-  // depth. Turn it towards the worst face until it lies under all of them.
+  // depth. Such a vertex takes the direction that lies deepest under all of
+  // its faces (searched among their normals' bisectors, then nudged).
   std::vector<std::vector<Vec3>> faceUnits(n);
   for (const Face& t : part.F) {
     const Vec3 unit = (part.V[t[1]] - part.V[t[0]]).cross(part.V[t[2]] - part.V[t[0]]).normalized();
     for (const int v : t) faceUnits[v].push_back(unit);
   }
+  const auto clearance = [&](size_t v, const Vec3& d) {  // how far under its lowest face d points
+    double lowest = 1.0;
+    for (const Vec3& f : faceUnits[v]) lowest = std::min(lowest, f.dot(d));
+    return lowest;
+  };
   for (size_t v = 0; v < n; ++v) {
-    for (int step = 0; step < 16 && !faceUnits[v].empty(); ++step) {
-      const Vec3* worst = &faceUnits[v][0];
-      for (const Vec3& f : faceUnits[v])
-        if (f.dot(normal[v]) < worst->dot(normal[v])) worst = &f;
-      if (worst->dot(normal[v]) >= 0.2) break;
-      normal[v] = (normal[v] + 0.5 * *worst).normalized();
+    if (faceUnits[v].empty() || clearance(v, normal[v]) >= 0.2) continue;
+    // The best of the smoothed normal, the faces' normals and their pairs'
+    // bisectors, then nudged towards the lowest face with shrinking steps.
+    Vec3 best = normal[v];
+    const std::vector<Vec3>& fs = faceUnits[v];
+    for (size_t i = 0; i < fs.size(); ++i)
+      for (size_t j = i; j < fs.size(); ++j) {
+        const Vec3 d = fs[i] + fs[j];
+        if (d.norm() > 0.0 && clearance(v, d.normalized()) > clearance(v, best)) best = d.normalized();
+      }
+    for (double step = 0.5; step > 0.01 && clearance(v, best) < 0.2; step *= 0.7) {
+      const Vec3* worst = &fs[0];
+      for (const Vec3& f : fs)
+        if (f.dot(best) < worst->dot(best)) worst = &f;
+      const Vec3 nudged = (best + step * *worst).normalized();
+      if (clearance(v, nudged) > clearance(v, best)) best = nudged;
     }
+    normal[v] = best;
   }
   // The cap leaves the rim no steeper than 1 in 2 (depth <= half the
   // distance along the part's edges to the boundary) and stays above the
