@@ -159,7 +159,7 @@ std::vector<double> harmonicHeights(const std::vector<Face>& faces, const std::v
 // How a loop is closed: triangulated in its own best plane, triangulated in
 // the plane normal to the part's direction (closer to the surface where the
 // seam follows a layer), all loops at once by an inward copy of the part
-// (offsetClosedPart), or fanned around its centre. (Leaving out the faces
+// (inwardCopy), or fanned around its centre. (Leaving out the faces
 // along a seam that lie beyond its cap was tried: on bimba it ate half of
 // small pieces and fixed none of the large ones.)
 enum class CapStyle { kLoopPlane, kDirectionPlane, kOffset, kFan };
@@ -317,29 +317,43 @@ std::vector<double> distanceToBoundary(const TriMesh& part, const std::vector<ch
 
 // Sec 8.5 assumes flat seams; a thin, curved sheet or a tube split along its
 // length has none, and every planar cap cuts through it. Its cap is then a
-// copy of the part moved inward by `fraction` of the solid's thickness under
-// each vertex (a ray along the inward normal into `whole`), sharing the
-// part's boundary: a thinner piece, which still prints but does not meet its
-// neighbour on a common face. `fraction` stays below a half: a tube's
-// half-thickness is its radius, where the copy would collapse onto the axis.
-// Empty when a normal is undefined.
-TriMesh offsetClosedPart(const TriMesh& shaved, const SolidQuery& whole, double fraction) {
+// copy of the part moved inward (inwardCopy) by a fraction of the solid's
+// thickness under each vertex (a ray along the inward normal into `whole`),
+// sharing the part's boundary: a thinner piece, which still prints but does
+// not meet its neighbour on a common face. What does not depend on the
+// fraction is prepared once per part.
+struct InwardCopyPlan {
+  TriMesh part;                              // the shaved part, its chords split
+  std::vector<char> onBoundary;              // per vertex of `part`
+  std::vector<std::vector<int>> neighbours;  // per vertex: the next corner of each of its faces
+  std::vector<Vec3> direction;               // per vertex: unit, inward is -direction
+  std::vector<double> thickness;             // per vertex: the solid's, along -direction (inf when a ray escapes)
+  std::vector<double> limit;                 // per vertex: the deepest the copy may go (rim and curvature)
+};
+
+// The plan for `shaved` (its ears removed); nullopt when a normal is undefined.
+std::optional<InwardCopyPlan> planInwardCopy(const TriMesh& shaved, const SolidQuery& whole) {
+  InwardCopyPlan plan;
   std::vector<char> onBoundary(shaved.V.size(), 0);
   for (const auto& edge : boundaryEdges(shaved)) onBoundary[edge[0]] = onBoundary[edge[1]] = 1;
-  TriMesh part = chordsSplit(shaved, onBoundary);
+  plan.part = chordsSplit(shaved, onBoundary);
+  const TriMesh& part = plan.part;
   onBoundary.resize(part.V.size(), 0);
   const size_t n = part.V.size();
   std::vector<Vec3> normal(n, Vec3::Zero());
   std::vector<std::vector<int>> neighbours(n);
-  for (const Face& t : part.F) {
-    const Vec3 area = (part.V[t[1]] - part.V[t[0]]).cross(part.V[t[2]] - part.V[t[0]]);
+  std::vector<std::vector<Vec3>> faceUnits(n);  // per vertex: its faces' unit normals
+  for (int f = 0; f < part.numFaces(); ++f) {
+    const Face& t = part.F[f];
+    const Vec3 area = faceAreaVector(part, f);
     for (int k = 0; k < 3; ++k) {
       normal[t[k]] += area;
       neighbours[t[k]].push_back(t[(k + 1) % 3]);
+      faceUnits[t[k]].push_back(area.normalized());
     }
   }
   for (Vec3& nv : normal) {
-    if (!(nv.norm() > 0.0)) return {};
+    if (!(nv.norm() > 0.0)) return std::nullopt;
     nv.normalize();
   }
   // Scan noise tilts single normals; the copy moves along smoothed ones, or
@@ -356,11 +370,6 @@ TriMesh offsetClosedPart(const TriMesh& shaved, const SolidQuery& whole, double 
   // faces (at a crease); the copy would then poke through that face at any
   // depth. Such a vertex takes the direction that lies deepest under all of
   // its faces (searched among their normals' bisectors, then nudged).
-  std::vector<std::vector<Vec3>> faceUnits(n);
-  for (const Face& t : part.F) {
-    const Vec3 unit = (part.V[t[1]] - part.V[t[0]]).cross(part.V[t[2]] - part.V[t[0]]).normalized();
-    for (const int v : t) faceUnits[v].push_back(unit);
-  }
   const auto clearance = [&](size_t v, const Vec3& d) {  // how far under its lowest face d points
     double lowest = 1.0;
     for (const Vec3& f : faceUnits[v]) lowest = std::min(lowest, f.dot(d));
@@ -386,27 +395,45 @@ TriMesh offsetClosedPart(const TriMesh& shaved, const SolidQuery& whole, double 
     }
     normal[v] = best;
   }
-  // The cap leaves the rim no steeper than 1 in 2 (depth <= half the
+  // The copy leaves the rim no steeper than 1 in 2 (depth <= half the
   // distance along the part's edges to the boundary) and stays above the
   // centres of curvature (depth <= half the radius where the part is convex):
-  // deeper, the copy would fold over itself.
+  // deeper, it would fold over itself.
   const std::vector<double> rim = distanceToBoundary(part, onBoundary, neighbours);
   const auto box = whole.box();
   const double lift = 1e-6 * (box[1] - box[0]).norm();
-  std::vector<double> half(n, 0.0), offset(n, 0.0);
+  plan.thickness.assign(n, 0.0);
+  plan.limit.assign(n, 0.0);
   for (size_t v = 0; v < n; ++v) {
     if (onBoundary[v]) continue;
-    const double thickness = whole.rayDistance(part.V[v] - lift * normal[v], -normal[v]);
+    plan.thickness[v] = whole.rayDistance(part.V[v] - lift * normal[v], -normal[v]);
     double curvature = 0.0;  // of the part's convex bending at v
     for (const int w : neighbours[v]) {
       const Vec3 step = part.V[w] - part.V[v];
       const double turn = (normal[v] - normal[w]).dot(-step);  // > 0 where the normals spread outward
       if (step.squaredNorm() > 0.0 && turn > 0.0) curvature = std::max(curvature, turn / step.squaredNorm());
     }
-    // A ray that escapes (a self-intersecting or leaky input) leaves the other two bounds.
-    half[v] = std::min({fraction * thickness, 0.5 * rim[v], curvature > 0.0 ? 0.5 / curvature : rim[v]});
-    offset[v] = half[v];
+    plan.limit[v] = std::min(0.5 * rim[v], curvature > 0.0 ? 0.5 / curvature : rim[v]);
   }
+  plan.onBoundary = std::move(onBoundary);
+  plan.neighbours = std::move(neighbours);
+  plan.direction = std::move(normal);
+  return plan;
+}
+
+// The part closed by its copy moved inward by `fraction` of the thickness
+// (within the plan's limits). `fraction` stays below a half: a tube's
+// half-thickness is its radius, where the copy would collapse onto the axis.
+TriMesh inwardCopy(const InwardCopyPlan& plan, double fraction) {
+  const TriMesh& part = plan.part;
+  const std::vector<char>& onBoundary = plan.onBoundary;
+  const std::vector<std::vector<int>>& neighbours = plan.neighbours;
+  const size_t n = part.V.size();
+  // A ray that escapes (a self-intersecting or leaky input) leaves the plan's limits.
+  std::vector<double> half(n, 0.0);
+  for (size_t v = 0; v < n; ++v)
+    if (!onBoundary[v]) half[v] = std::min(fraction * plan.thickness[v], plan.limit[v]);
+  std::vector<double> offset = half;
   // A few smoothing rounds, never deeper than at the start: a
   // vertex whose ray grazes a fold would otherwise pull its cap to a spike.
   for (int round = 0; round < 5; ++round) {
@@ -435,7 +462,7 @@ TriMesh offsetClosedPart(const TriMesh& shaved, const SolidQuery& whole, double 
   size_t before = std::numeric_limits<size_t>::max();
   for (int round = 0, stalled = 0; round < 12 && stalled < 3; ++round) {
     for (size_t v = 0; v < n; ++v)
-      if (!onBoundary[v]) solid.V[copy[v]] = part.V[v] - offset[v] * normal[v];
+      if (!onBoundary[v]) solid.V[copy[v]] = part.V[v] - offset[v] * plan.direction[v];
     const Inexact mesh = toSurfaceMesh<Inexact>(solid);
     std::vector<std::pair<Inexact::Face_index, Inexact::Face_index>> crossings;
     CGAL::Polygon_mesh_processing::self_intersections(mesh, std::back_inserter(crossings));
@@ -467,10 +494,18 @@ bool lessSupport(const SupportReport& a, const SupportReport& b) {
   return a.baseArea > b.baseArea + scale;
 }
 
+// The inward copy's plan of one part, made on first use by closedPart
+// (which has the shaved part) and shared by the depths closedPiece tries.
+struct InwardCopyCache {
+  const SolidQuery* whole = nullptr;  // null: no inward copy on offer
+  bool planned = false;
+  std::optional<InwardCopyPlan> plan;  // nullopt once planned: a normal is undefined
+};
+
 // The part closed by a cap on each boundary loop (kOffset: by one copy
-// moved inward by `offsetFraction` of the thickness, which needs `whole`);
+// moved inward by `offsetFraction` of the thickness, planned in `inward`);
 // fills the cap fields of `piece`.
-TriMesh closedPart(const TriMesh& part, CapStyle style, const SolidQuery* whole, double offsetFraction,
+TriMesh closedPart(const TriMesh& part, CapStyle style, InwardCopyCache& inward, double offsetFraction,
                    PrintPiece& piece, std::vector<Vec3>& capNormals) {
   TriMesh solid = part;
   piece.earsRemoved = removeEars(solid);
@@ -492,9 +527,10 @@ TriMesh closedPart(const TriMesh& part, CapStyle style, const SolidQuery* whole,
       if (normal.norm() > 0.0) capNormals.push_back(normal);
     }
     piece.caps = static_cast<int>(loops.size());
-    if (loops.empty() || !whole) return {};
-    solid = offsetClosedPart(shaved, *whole, offsetFraction);
-    if (solid.F.empty()) return {};
+    if (loops.empty() || !inward.whole) return {};
+    if (!inward.planned) inward.plan = planInwardCopy(shaved, *inward.whole), inward.planned = true;
+    if (!inward.plan) return {};
+    solid = inwardCopy(*inward.plan, offsetFraction);
     piece.capArea = meshArea(solid) - meshArea(shaved);
     return solid;
   }
@@ -544,7 +580,9 @@ PrintPiece closedPiece(const TriMesh& part, const Vec3& direction, const PrintSe
   // A cap triangulated in its loop's plane can cut through the part where the
   // seam is far from flat; then the other styles, the first valid solid wins.
   PrintPiece first;
-  // The offset cap is tried at decreasing depths.
+  // The offset cap is tried at decreasing depths, on one plan.
+  InwardCopyCache inward;
+  inward.whole = whole;
   constexpr std::pair<CapStyle, double> kAttempts[] = {{CapStyle::kLoopPlane, 0.0},  {CapStyle::kDirectionPlane, 0.0},
                                                        {CapStyle::kOffset, 0.4},     {CapStyle::kOffset, 0.25},
                                                        {CapStyle::kOffset, 0.1},     {CapStyle::kFan, 0.0}};
@@ -558,8 +596,8 @@ PrintPiece closedPiece(const TriMesh& part, const Vec3& direction, const PrintSe
     PrintPiece piece;
     piece.direction = direction.normalized();
     std::vector<Vec3> capNormals;
-    const TriMesh solid = closedPart(part, style, whole, fraction, piece, capNormals);
-    if (solid.F.empty()) continue;  // no offset cap (an undefined normal)
+    const TriMesh solid = closedPart(part, style, inward, fraction, piece, capNormals);
+    if (solid.F.empty()) continue;  // no offset cap (no `whole`, or an undefined normal)
     placePiece(solid, capNormals, settings, piece);
     const bool planar = style == CapStyle::kLoopPlane || style == CapStyle::kDirectionPlane;
     if (style == CapStyle::kLoopPlane && !piece.solidCheck.ok()) first = piece;
