@@ -219,7 +219,7 @@ int runBench(const BenchArgs& args) {
     const SegmentationProblem problem = makeProblem(mesh, sets, constraints, o);
     // One run as segment() does it (model preparation included), through the
     // solver so that the reference can start from its exact initial state.
-    std::vector<int> seedOrder;
+    std::vector<int> seedOrder, seedLabels;
     std::vector<int> oursLabels;
     Energy oursEnergy;
     ExpansionStats oursStats;
@@ -227,6 +227,7 @@ int runBench(const BenchArgs& args) {
       AlphaExpansionSolver solver(problem);
       solver.initializeRandom(o.seed);
       seedOrder = solver.labelOrder();
+      seedLabels = solver.labels();
       solver.run();
       oursLabels = solver.labels();
       oursEnergy = solver.energy();
@@ -234,17 +235,19 @@ int runBench(const BenchArgs& args) {
     }));
     {
       Row& row = rows.back();
-      row.work = std::to_string(oursStats.expansionsRun) + " expansions run, " +
+      row.work = std::to_string(oursStats.labelsDominated) + " labels dominated, " +
+                 std::to_string(oursStats.expansionsRun) + " expansions run, " +
                  std::to_string(oursStats.expansionsSkipped) + " skipped, " + std::to_string(oursStats.cycles) +
                  " cycles, E = " + std::to_string(oursEnergy.finite()) + " (hard " + std::to_string(oursEnergy.hard) + ")";
       if (oursEnergy.hard != 0) disagreements.push_back("alpha-expansion left hard terms");
       if (args.referenceAlpha) {
-        // Plain full cycles from the same initial labeling and label order:
-        // skipping is exact, so the energies agree unless ties between equally
-        // good cuts led the two runs apart.
+        // Plain full cycles over every label from the same initial labeling
+        // and label order: skipping is exact, so the energies agree unless
+        // ties between equally good cuts, or expansions of the dominated
+        // labels that ours leaves out, led the two runs apart.
         std::vector<int> refLabels;
         Energy refEnergy;
-        row.reference = timeOnce([&] { refEnergy = bench::referenceAlphaExpansion(problem, seedOrder, &refLabels); });
+        row.reference = timeOnce([&] { refEnergy = bench::referenceAlphaExpansion(problem, seedOrder, seedLabels, &refLabels); });
         const double rel = (oursEnergy.finite() - refEnergy.finite()) / std::max(1e-12, refEnergy.finite());
         const bool ok = oursEnergy.hard <= refEnergy.hard && rel <= 0.005;
         char buf[160];

@@ -195,26 +195,15 @@ std::vector<int> initialLabels(const RefProblem& rp, const std::vector<int>& ord
   return labels;
 }
 
-}  // namespace
-
-Energy referenceAlphaExpansion(const SegmentationProblem& problem, uint64_t seed, std::vector<int>* labelsOut) {
-  const int nl = static_cast<int>(problem.sets->size());
-  std::vector<int> order(nl);
-  for (int l = 0; l < nl; ++l) order[l] = l;
-  std::mt19937_64 rng(seed);
-  std::shuffle(order.begin(), order.end(), rng);
-  return referenceAlphaExpansion(problem, order, labelsOut);
-}
-
-Energy referenceAlphaExpansion(const SegmentationProblem& problem, const std::vector<int>& order,
-                               std::vector<int>* labelsOut) {
-  const RefProblem rp(problem);
-  const int nl = static_cast<int>(problem.sets->size());
+void checkPermutation(const std::vector<int>& order, int nl) {
   std::vector<char> seen(nl, 0);
   for (int l : order)
     if (l < 0 || l >= nl || seen[l]++) throw InputError("reference alpha-expansion: label order is not a permutation");
   if (static_cast<int>(order.size()) != nl) throw InputError("reference alpha-expansion: label order is not a permutation");
-  std::vector<int> labels = initialLabels(rp, order);
+}
+
+Energy fullCycles(const RefProblem& rp, const std::vector<int>& order, std::vector<int> labels,
+                  std::vector<int>* labelsOut) {
   std::vector<int> cur = rp.flagsOf(labels);
   Energy energy = rp.energyWith(labels, cur);
   const int nf = static_cast<int>(labels.size());
@@ -240,6 +229,37 @@ Energy referenceAlphaExpansion(const SegmentationProblem& problem, const std::ve
   }
   if (labelsOut) *labelsOut = labels;
   return energy;
+}
+
+}  // namespace
+
+Energy referenceAlphaExpansion(const SegmentationProblem& problem, uint64_t seed, std::vector<int>* labelsOut) {
+  const int nl = static_cast<int>(problem.sets->size());
+  std::vector<int> order(nl);
+  for (int l = 0; l < nl; ++l) order[l] = l;
+  std::mt19937_64 rng(seed);
+  std::shuffle(order.begin(), order.end(), rng);
+  return referenceAlphaExpansion(problem, order, labelsOut);
+}
+
+Energy referenceAlphaExpansion(const SegmentationProblem& problem, const std::vector<int>& order,
+                               std::vector<int>* labelsOut) {
+  const RefProblem rp(problem);
+  checkPermutation(order, static_cast<int>(problem.sets->size()));
+  return fullCycles(rp, order, initialLabels(rp, order), labelsOut);
+}
+
+Energy referenceAlphaExpansion(const SegmentationProblem& problem, const std::vector<int>& order,
+                               const std::vector<int>& start, std::vector<int>* labelsOut) {
+  const RefProblem rp(problem);
+  const int nl = static_cast<int>(problem.sets->size());
+  checkPermutation(order, nl);
+  if (static_cast<int>(start.size()) != problem.mesh->numFaces())
+    throw InputError("reference alpha-expansion: the start labeling does not match the mesh");
+  for (int f = 0; f < problem.mesh->numFaces(); ++f)
+    if (start[f] < 0 || start[f] >= nl || !rp.allowed(f, start[f]))
+      throw InputError("reference alpha-expansion: face " + std::to_string(f) + " starts in a label that does not allow it");
+  return fullCycles(rp, order, start, labelsOut);
 }
 
 }  // namespace parting::bench

@@ -29,4 +29,11 @@ Energy referenceAlphaExpansion(const SegmentationProblem& problem, uint64_t seed
 Energy referenceAlphaExpansion(const SegmentationProblem& problem, const std::vector<int>& order,
                                std::vector<int>* labels);
 
+/// The same from a given initial labeling (each face in its label's set),
+/// cycling over every label in `order`: AlphaExpansionSolver's start after
+/// initializeRandom() leaves out dominated labels (core/label_dominance.h),
+/// which the reference still expands, so it solves the whole problem.
+Energy referenceAlphaExpansion(const SegmentationProblem& problem, const std::vector<int>& order,
+                               const std::vector<int>& start, std::vector<int>* labels);
+
 }  // namespace parting::bench

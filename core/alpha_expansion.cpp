@@ -172,10 +172,13 @@ struct AlphaExpansionSolver::Impl {
     x.resize(model->maxLabelSize);
     mustKeep.assign(model->maxLabelSize, 0);
     disabled.assign(nl, 0);
+    for (int l = 0; l < nl; ++l) stats.labelsDominated += !searched(l);
     updateScale();
   }
 
   int numLabels() const { return static_cast<int>(model->labels.size()); }
+  /// False for a label the search leaves out: another one replaces it at no cost.
+  bool searched(int l) const { return !options.skipDominated || model->dominated.empty() || !model->dominated[l]; }
   double cost(int l) const { return problem.lambda * model->labels[l].weight; }
   /// The term of edge e in the cut: K if hard, its seam cost between la and lb, or 0.
   double value(PairCost c, const SeamEdge& e, int la, int lb) const {
@@ -288,9 +291,11 @@ struct AlphaExpansionSolver::Impl {
     // With preferSeamFree, a first pass takes only entries that may lie on a
     // seam (no Eq. 7 flag): a labeling whose every face is seam-free under its
     // label has no flipped/occluded hard term at all, and since expansions
-    // never raise the energy none can appear later.
+    // never raise the energy none can appear later. A dominated label is
+    // never needed: its dominator allows the same faces, seam-free where it is.
     for (const bool seamFreeOnly : {preferSeamFree, false}) {
       for (int k = 0; k < numLabels() && remaining > 0; ++k) {
+        if (!searched(order[k])) continue;
         const ModelLabel& L = model->labels[order[k]];
         for (int i = 0; i < L.size && remaining > 0; ++i) {
           const int f = L.faces[i];
@@ -376,22 +381,63 @@ struct AlphaExpansionSolver::Impl {
     return false;
   }
 
+  /// Block sums near L_alpha: the hard terms and the seam cost on edges with a face in one of its blocks.
+  struct NearCost {
+    int64_t hard = 0;
+    double seam = 0.0;
+  };
+  NearCost nearCost(int alpha) const {
+    NearCost c;
+    for (int k = model->labelBlockOffset[alpha]; k < model->labelBlockOffset[alpha + 1]; ++k) {
+      c.hard += blockHard[model->labelBlocks[k]];
+      c.seam += blockSeam[model->labelBlocks[k]];
+    }
+    return c;
+  }
+
   /// Upper bound on the finite gain of expanding alpha from block sums: the
   /// pairwise costs near L_alpha can at most vanish, labels can only vanish if
   /// their blocks lie in alpha's, and alpha costs its label cost if unused.
   /// Infinite when a hard term is near: the move might remove it.
-  double coarseGain(int alpha) const {
-    int64_t hard = 0;
-    double seam = 0.0;
-    for (int k = model->labelBlockOffset[alpha]; k < model->labelBlockOffset[alpha + 1]; ++k) {
-      hard += blockHard[model->labelBlocks[k]];
-      seam += blockSeam[model->labelBlocks[k]];
-    }
-    if (hard > 0) return HUGE_VAL;
-    double gain = seam;
+  double coarseGain(int alpha, const NearCost& near) const {
+    if (near.hard > 0) return HUGE_VAL;
+    double gain = near.seam;
     for (int b : used)
       if (b != alpha && isSubset(blockBits[b].data(), labelBits(alpha), model->blockWords)) gain += cost(b);
     return count[alpha] == 0 ? gain - cost(alpha) : gain;
+  }
+
+  /// The same bound once the n variables are known (collectVariables): only
+  /// a label all of whose faces are variables can vanish, and only if none
+  /// of its faces, switching to alpha, makes a hard term with a constant
+  /// neighbour (fineGain's forcedHard; with no hard term near, none is
+  /// fixable). Visits the edges of those labels' faces only, not of every
+  /// variable as fineGain and pinKeepers do: an unused alpha must empty a
+  /// label to pay its own cost, and most that could (skull at 600
+  /// directions: ~3,600 per run, 45k variables each) end here.
+  double variableGain(int alpha, const NearCost& near, int n) {
+    if (near.hard > 0) return HUGE_VAL;
+    double gain = near.seam - (count[alpha] == 0 ? cost(alpha) : 0.0);
+    bool anyVanishing = false;
+    for (int b : touched) anyVanishing = anyVanishing || varCount[b] == count[b];
+    if (!anyVanishing) return gain;
+    for (int i = 0; i < n; ++i) {
+      const int f = nodeFace[i], b = labels[f];
+      if (varCount[b] != count[b] || forcedHard[b] > 0) continue;
+      for (int k = model->adjOffset[f]; k < model->adjOffset[f + 1]; ++k) {
+        const SeamEdge& e = model->edges[model->adjEdge[k]];
+        const int g = other(e, f);
+        if (nodeOf[g] < 0 && costAt(e, f, alpha, nodeNoSeam[i], labels[g], noSeam[g]) == kHard) {
+          ++forcedHard[b];
+          break;
+        }
+      }
+    }
+    for (int b : touched) {
+      if (varCount[b] == count[b] && forcedHard[b] == 0) gain += cost(b);
+      forcedHard[b] = 0;  // fineGain counts them again
+    }
+    return gain;
   }
 
   /// The same bound, exact: edges touching the variables, labels all of whose
@@ -661,20 +707,22 @@ struct AlphaExpansionSolver::Impl {
   }
 
   /// Expansion on alpha; returns the faces that switched (0 if rejected or skipped).
-  int expand(int alpha, bool* skipped) {
+  int expand(int alpha, const NearCost& near, bool* skipped) {
     int n = collectVariables(alpha);
     int changed = 0;
-    bool fixable = false;
-    double gain = n > 0 ? fineGain(alpha, n, &fixable) : 0.0;
-    if (n > 0 && !fixable && options.reduceGraph) {
-      n = pinKeepers(alpha, n);
-      gain = n > 0 ? fineGain(alpha, n, &fixable) : 0.0;
-    }
-    if (n == 0 || (gain <= eps && options.skipHopeless)) {
-      *skipped = true;
-    } else {
-      cut(alpha, n);
-      changed = acceptMove(alpha, n);
+    *skipped = true;
+    if (n > 0 && !(options.skipHopeless && variableGain(alpha, near, n) <= eps)) {
+      bool fixable = false;
+      double gain = fineGain(alpha, n, &fixable);
+      if (!fixable && options.reduceGraph) {
+        n = pinKeepers(alpha, n);
+        gain = n > 0 ? fineGain(alpha, n, &fixable) : 0.0;
+      }
+      if (n > 0 && !(gain <= eps && options.skipHopeless)) {
+        *skipped = false;
+        cut(alpha, n);
+        changed = acceptMove(alpha, n);
+      }
     }
     releaseVariables(n);
     return changed;
@@ -686,14 +734,17 @@ struct AlphaExpansionSolver::Impl {
     ++stepIndex;
     if (disabled[alpha]) {
       r.skipped = true;
+    } else if (!searched(alpha)) {
+      r.skipped = true;
+      ++stats.skippedDominated;
     } else if (options.skipHopeless && !dirty(alpha)) {
       r.skipped = true;
       ++stats.skippedUnchanged;
-    } else if (options.skipHopeless && coarseGain(alpha) <= eps) {
+    } else if (const NearCost near = nearCost(alpha); options.skipHopeless && coarseGain(alpha, near) <= eps) {
       r.skipped = true;
       ++stats.skippedBound;
     } else {
-      r.changedFaces = expand(alpha, &r.skipped);
+      r.changedFaces = expand(alpha, near, &r.skipped);
       r.improved = r.changedFaces > 0;
       if (r.skipped) ++stats.skippedBound;
     }
@@ -778,7 +829,7 @@ struct AlphaExpansionSolver::Impl {
   int replacementLabel(int f, int beta, bool anyLabel) const {
     int best = -1, bestScore = -1;
     const auto consider = [&](int l, int score) {
-      if (l == beta || disabled[l]) return;
+      if (l == beta || disabled[l] || (count[l] == 0 && !searched(l))) return;
       const ModelLabel& L = model->labels[l];
       const int i = entryOf(L, f);
       if (i < 0 || !LabelingModel::entryAllowed(L.flags[i], mask[f])) return;

@@ -78,6 +78,8 @@ struct AlphaExpansionOptions {
   int maxCycles = 50;          ///< upper bound on full passes over the labels
   bool skipHopeless = true;    ///< skip expansions whose gain bound cannot beat zero
   bool reduceGraph = true;     ///< cut only faces that may switch in an improving move (exact, see pinKeepers)
+  bool skipDominated = true;   ///< never start from or expand a label another one can replace at no cost
+                               ///< (core/label_dominance.h; exact for the optimum, the local search may differ)
 };
 
 /// Outcome of one `step()` (one alpha-expansion).
@@ -96,6 +98,8 @@ struct ExpansionStats {
   int64_t graphNodes = 0, graphEdges = 0;  ///< summed over the expansions run (aux nodes/edges included)
   int64_t skippedUnchanged = 0;  ///< of expansionsSkipped: nothing near L_alpha changed since alpha last failed
   int64_t skippedBound = 0;      ///< of expansionsSkipped: the gain bound was <= 0
+  int64_t skippedDominated = 0;  ///< of expansionsSkipped: another label replaces alpha at no cost
+  int64_t labelsDominated = 0;   ///< labels the search leaves out (see AlphaExpansionOptions::skipDominated)
   int64_t improvements = 0;      ///< expansions that were accepted
   int64_t labelRemovalsTried = 0, labelRemovals = 0;  ///< label-removal moves tried / kept
 };

@@ -1,6 +1,7 @@
 #include "core/mrf_io.h"
 
 #include "core/errors.h"
+#include "core/label_dominance.h"
 
 #include <tbb/parallel_for.h>
 
@@ -111,6 +112,7 @@ void finishModel(LabelingModel& m, bool withBlocks) {
   if (withBlocks) {
     buildFaceBlocks(m);
     buildLabelBlocks(m);
+    m.dominated = dominatedLabels(m);
   }
 }
 

@@ -73,8 +73,11 @@ struct LabelingModel {
   int numBlocks = 0, blockWords = 0;    ///< blocks and 64-bit words of a block bit set
   std::vector<int> labelBlockOffset, labelBlocks;  ///< CSR: the blocks holding a face of L_l, ascending
   std::vector<uint64_t> labelBlockBits;            ///< #labels x blockWords: the same as bit sets
+  std::vector<uint8_t> dominated;       ///< per label: 1 if another label can replace it at no cost
+                                        ///< (core/label_dominance.h); empty without solver data
 
-  /// Validates (InputError naming the set / edge) and builds; blocks only if asked.
+  /// Validates (InputError naming the set / edge) and builds; the solver's
+  /// data (blocks, dominated labels) only if asked.
   static std::shared_ptr<LabelingModel> fromSegmentation(const SegmentationProblem& problem, bool withBlocks = true);
   static std::shared_ptr<LabelingModel> fromMrf(const MrfProblem& problem, bool withBlocks = true);
 

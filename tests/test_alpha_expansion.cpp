@@ -387,17 +387,18 @@ TEST(AlphaExpansion, GraphReductionNeverChangesTheResult) {
 }
 
 TEST(AlphaExpansion, ReferenceFromTheSameStartReachesTheSameEnergy) {
-  // What `parting bench` checks: plain full cycles started from our initial
-  // labeling and label order end at our energy (skipping is exact).
+  // What `parting bench` checks: plain full cycles over every label, started
+  // from our initial labeling and label order, end at our energy (skipping is
+  // exact, and a dominated label's move is never better than its dominator's).
   for (int seed = 1; seed <= 3; ++seed) {
     Scene s = randomScene(seed + 40);
     SegmentationProblem p = s.problem(seed == 1 ? 0.0 : 0.3, seed != 2);
     AlphaExpansionSolver solver(p);
     solver.initializeRandom(seed);
-    const std::vector<int> order = solver.labelOrder();
+    const std::vector<int> order = solver.labelOrder(), start = solver.labels();
     solver.run();
     std::vector<int> labels;
-    const Energy ref = bench::referenceAlphaExpansion(p, order, &labels);
+    const Energy ref = bench::referenceAlphaExpansion(p, order, start, &labels);
     expectSameEnergy(ref, evaluateEnergy(p, labels));
     EXPECT_EQ(solver.energy().hard, ref.hard) << "seed " << seed;
     EXPECT_NEAR(solver.energy().finite(), ref.finite(), 1e-9 * (1 + ref.finite())) << "seed " << seed;
@@ -451,6 +452,7 @@ TEST(AlphaExpansion, EveryStepIsAnOptimalExpansionMove) {
     const bench::RefProblem ref(p);
     AlphaExpansionOptions plain;
     plain.skipHopeless = false;
+    plain.skipDominated = false;  // every label's move is compared, dominated or not
     AlphaExpansionSolver solver(p, plain);
     solver.initializeRandom(seed);
     for (int k = 0; k < 3 * static_cast<int>(s.sets.size()); ++k) {

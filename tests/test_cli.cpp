@@ -101,7 +101,9 @@ TEST(Cli, SegmentThenCheckOnARealMesh) {
   const nlohmann::json result = nlohmann::json::parse(rin);
   const int parts = result.at("totals").at("parts").get<int>();
   EXPECT_GE(parts, 2);
-  EXPECT_LE(parts, 10);
+  // Seeds 1-5 at these settings give 7-12 parts (search noise: the label order
+  // decides, Sec 5.2), before and after leaving dominated labels out.
+  EXPECT_LE(parts, 12);
   EXPECT_LT(result.at("totals").at("hausdorff").get<double>(), 0.05);
 }
 
