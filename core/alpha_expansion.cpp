@@ -201,6 +201,24 @@ struct AlphaExpansionSolver::Impl {
   PairCost costAt(const SeamEdge& e, int f, int lf, bool sf, int lo, bool so) const {
     return e.f == f ? model->pairCost(e, lf, sf, lo, so, problem.shell) : model->pairCost(e, lo, so, lf, sf, problem.shell);
   }
+  // Adjacency slot k of face f (model->adjOffset), with f's label and flag
+  // first: costAt, seamAt and maxSeamValue for the hot loops. Without the
+  // shell constraint Eq. 7 reads only labels and flags, and with Eq. 7's
+  // seam length the cost is the slot's length, so the edge record (88 bytes)
+  // is not loaded at all.
+  PairCost slotCost(int k, int f, int lf, bool sf, int lo, bool so) const {
+    if (!problem.shell) return lf == lo ? kSame : (sf || so) ? kHard : kSeam;
+    return costAt(model->edges[model->adjEdge[k]], f, lf, sf, lo, so);
+  }
+  double slotSeam(int k, PairCost c, int lf, int lo) const {  // seamValue is symmetric in its labels
+    if (c != kSeam) return 0.0;
+    return model->seamCost == SeamCost::Length ? model->adjLength[k]
+                                               : model->seamValue(model->edges[model->adjEdge[k]], lf, lo);
+  }
+  double slotValue(int k, PairCost c, int lf, int lo) const { return c == kHard ? K : slotSeam(k, c, lf, lo); }
+  double slotMaxSeam(int k) const {
+    return model->seamCost == SeamCost::Length ? model->adjLength[k] : model->maxSeamValue(model->edges[model->adjEdge[k]]);
+  }
   PairCost currentCost(const SeamEdge& e) const {
     return model->pairCost(e, labels[e.f], noSeam[e.f], labels[e.g], noSeam[e.g], problem.shell);
   }
@@ -425,9 +443,8 @@ struct AlphaExpansionSolver::Impl {
       const int f = nodeFace[i], b = labels[f];
       if (varCount[b] != count[b] || forcedHard[b] > 0) continue;
       for (int k = model->adjOffset[f]; k < model->adjOffset[f + 1]; ++k) {
-        const SeamEdge& e = model->edges[model->adjEdge[k]];
-        const int g = other(e, f);
-        if (nodeOf[g] < 0 && costAt(e, f, alpha, nodeNoSeam[i], labels[g], noSeam[g]) == kHard) {
+        const int g = model->adjFace[k];
+        if (nodeOf[g] < 0 && slotCost(k, f, alpha, nodeNoSeam[i], labels[g], noSeam[g]) == kHard) {
           ++forcedHard[b];
           break;
         }
@@ -458,18 +475,17 @@ struct AlphaExpansionSolver::Impl {
       const int f = nodeFace[i], b = labels[f];
       const bool removable = varCount[b] == count[b];
       for (int k = model->adjOffset[f]; k < model->adjOffset[f + 1]; ++k) {
-        const SeamEdge& e = model->edges[model->adjEdge[k]];
-        const int g = other(e, f), j = nodeOf[g];
+        const int g = model->adjFace[k], j = nodeOf[g], lg = labels[g];
         if (j >= 0 && g < f) continue;  // counted from g
-        touching += model->maxSeamValue(e);
-        const PairCost c = currentCost(e);
-        seam += seamOf(c, e, labels[e.f], labels[e.g]);
+        touching += slotMaxSeam(k);
+        const PairCost c = slotCost(k, f, b, noSeam[f], lg, noSeam[g]);
+        seam += slotSeam(k, c, b, lg);
         if (j >= 0) {
           fixable += c == kHard;  // both may switch: (alpha, alpha) costs nothing
           continue;
         }
         // g keeps its label: f's switch is the only change this edge sees.
-        const bool hardAfter = costAt(e, f, alpha, nodeNoSeam[i], labels[g], noSeam[g]) == kHard;
+        const bool hardAfter = slotCost(k, f, alpha, nodeNoSeam[i], lg, noSeam[g]) == kHard;
         fixable += c == kHard && !hardAfter;
         if (c != kHard && hardAfter) {
           mustKeep[i] = 1;  // see pinKeepers
@@ -508,10 +524,10 @@ struct AlphaExpansionSolver::Impl {
       const int i = stack.back(), f = nodeFace[i];
       stack.pop_back();
       for (int k = model->adjOffset[f]; k < model->adjOffset[f + 1]; ++k) {
-        const SeamEdge& e = model->edges[model->adjEdge[k]];
-        const int g = other(e, f), j = nodeOf[g];
+        const int g = model->adjFace[k], j = nodeOf[g];
         if (j < 0 || mustKeep[j]) continue;
-        if (currentCost(e) != kHard && costAt(e, f, labels[f], noSeam[f], alpha, nodeNoSeam[j]) == kHard) {
+        if (slotCost(k, f, labels[f], noSeam[f], labels[g], noSeam[g]) != kHard &&
+            slotCost(k, f, labels[f], noSeam[f], alpha, nodeNoSeam[j]) == kHard) {
           mustKeep[j] = 1;
           stack.push_back(j);
         }
@@ -579,17 +595,16 @@ struct AlphaExpansionSolver::Impl {
     const int f = nodeFace[i], b = labels[f];
     const bool sb = noSeam[f], sa = nodeNoSeam[i];
     for (int k = model->adjOffset[f]; k < model->adjOffset[f + 1]; ++k) {
-      const SeamEdge& e = model->edges[model->adjEdge[k]];
-      const int g = other(e, f), j = nodeOf[g], lg = labels[g];
+      const int g = model->adjFace[k], j = nodeOf[g], lg = labels[g];
       if (j < 0) {  // g keeps its label: unary terms of f
-        u0[i] += valueAt(costAt(e, f, b, sb, lg, noSeam[g]), e, f, b, lg);
-        u1[i] += valueAt(costAt(e, f, alpha, sa, lg, noSeam[g]), e, f, alpha, lg);
+        u0[i] += slotValue(k, slotCost(k, f, b, sb, lg, noSeam[g]), b, lg);
+        u1[i] += slotValue(k, slotCost(k, f, alpha, sa, lg, noSeam[g]), alpha, lg);
         continue;
       }
       if (g < f) continue;  // added from g
-      const double A = valueAt(costAt(e, f, b, sb, lg, noSeam[g]), e, f, b, lg);
-      double B = valueAt(costAt(e, f, b, sb, alpha, nodeNoSeam[j]), e, f, b, alpha);
-      double C = valueAt(costAt(e, f, alpha, sa, lg, noSeam[g]), e, f, alpha, lg);
+      const double A = slotValue(k, slotCost(k, f, b, sb, lg, noSeam[g]), b, lg);
+      double B = slotValue(k, slotCost(k, f, b, sb, alpha, nodeNoSeam[j]), b, alpha);
+      double C = slotValue(k, slotCost(k, f, alpha, sa, lg, noSeam[g]), alpha, lg);
       if (A > 0.0 && B >= A) {
         u0[i] += A;
         B -= A;

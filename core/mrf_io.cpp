@@ -42,10 +42,17 @@ void buildAdjacency(LabelingModel& m) {
   }
   for (int f = 0; f < m.numFaces; ++f) m.adjOffset[f + 1] += m.adjOffset[f];
   m.adjEdge.resize(m.adjOffset.back());
+  m.adjFace.resize(m.adjOffset.back());
+  m.adjLength.resize(m.adjOffset.back());
   std::vector<int> fill(m.adjOffset.begin(), m.adjOffset.end() - 1);
   for (int e = 0; e < static_cast<int>(m.edges.size()); ++e) {
-    m.adjEdge[fill[m.edges[e].f]++] = e;
-    m.adjEdge[fill[m.edges[e].g]++] = e;
+    const SeamEdge& edge = m.edges[e];
+    for (const auto& [from, to] : {std::pair(edge.f, edge.g), std::pair(edge.g, edge.f)}) {
+      const int k = fill[from]++;
+      m.adjEdge[k] = e;
+      m.adjFace[k] = to;
+      m.adjLength[k] = edge.length;
+    }
   }
 }
 

@@ -64,6 +64,9 @@ struct LabelingModel {
   std::vector<Label> labels;
   std::vector<SeamEdge> edges;          ///< interior edges
   std::vector<int> adjOffset, adjEdge;  ///< CSR: the interior edges of each face, in edge order
+  std::vector<int> adjFace;             ///< per adjEdge slot: the face across that edge
+  std::vector<double> adjLength;        ///< per adjEdge slot: that edge's length (the solver's hot loops
+                                        ///< read these instead of the whole SeamEdge)
   std::vector<uint8_t> boundary;        ///< per face: 1 if it has a mesh-boundary edge
   SeamCost seamCost = SeamCost::Length; ///< the problem's finite pairwise term (Eq. 7 or Eq. 18)
   double totalLength = 0.0;             ///< sum of interior edge lengths
