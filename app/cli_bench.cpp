@@ -281,25 +281,27 @@ int runBench(const BenchArgs& args) {
       if (!(maxDiff <= 1e-6)) disagreements.push_back("ARAP differs from the reference");
     }
 
-    // The whole command as a user runs it: one restart, output and check included.
-    const std::string outDir = args.outDir.empty() ? "parting-bench-out" : args.outDir;
-    bool checkOk = false;
-    std::string wholeError;
-    rows.push_back(measure("whole segment (1 restart)", 1, [&] {
-      PipelineOptions whole = o;
-      whole.restarts = 1;
-      try {
-        const PreparedMesh prepared = prepareMesh(loaded);
-        const PipelineResult result = runPipeline(prepared, constraints, whole);
-        writeOutputDirectory(outDir, prepared, result, /*writeInputCopy=*/true);
-        checkOk = checkOutputDirectory(outDir + "/input.obj", outDir).ok;
-      } catch (const std::exception& e) {
-        wholeError = e.what();  // e.g. infeasible constraints: still print the table measured so far
-      }
-    }));
-    rows.back().work = !wholeError.empty() ? "FAILED: " + wholeError
-                                           : std::string("output + check ") + (checkOk ? "passed" : "FAILED");
-    if (!checkOk) disagreements.push_back("the whole run failed or its output failed parting check");
+    if (args.whole) {
+      // The whole command as a user runs it: one restart, output and check included.
+      const std::string outDir = args.outDir.empty() ? "parting-bench-out" : args.outDir;
+      bool checkOk = false;
+      std::string wholeError;
+      rows.push_back(measure("whole segment (1 restart)", 1, [&] {
+        PipelineOptions whole = o;
+        whole.restarts = 1;
+        try {
+          const PreparedMesh prepared = prepareMesh(loaded);
+          const PipelineResult result = runPipeline(prepared, constraints, whole);
+          writeOutputDirectory(outDir, prepared, result, /*writeInputCopy=*/true);
+          checkOk = checkOutputDirectory(outDir + "/input.obj", outDir).ok;
+        } catch (const std::exception& e) {
+          wholeError = e.what();  // e.g. infeasible constraints: still print the table measured so far
+        }
+      }));
+      rows.back().work = !wholeError.empty() ? "FAILED: " + wholeError
+                                             : std::string("output + check ") + (checkOk ? "passed" : "FAILED");
+      if (!checkOk) disagreements.push_back("the whole run failed or its output failed parting check");
+    }
 
     printTable(rows);
     // CI runs the bench as a smoke test: any disagreement with a reference fails it.

@@ -39,6 +39,7 @@ struct BenchArgs {
   int repeats = 3;            ///< runs per stage; the median is reported
   int referenceSets = 24;     ///< sets the occlusion reference runs on (it is the paper's slow method)
   bool referenceAlpha = true; ///< also run the plain full-cycle alpha-expansion reference
+  bool whole = true;          ///< also run the whole `segment` (output and check included)
   std::string mrfPath;        ///< solve a problem written by `segment --dump-mrf` instead
   std::string outDir;         ///< where the whole-segment run writes (default parting-bench-out)
   PipelineOptions options;

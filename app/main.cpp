@@ -202,6 +202,8 @@ int main(int argc, char** argv) {
   benchCmd->add_option("--reference-sets", bench.referenceSets, "sets the occlusion reference runs on")
       ->capture_default_str();
   benchCmd->add_flag("--no-reference-alpha", benchNoRefAlpha, "skip the (slow) full-cycle alpha-expansion reference");
+  bool benchNoWhole = false;
+  benchCmd->add_flag("--no-whole", benchNoWhole, "skip the whole-segment run (stages only, e.g. at 400k faces)");
   benchCmd->add_option("--mrf", bench.mrfPath, "solve a problem written by segment --dump-mrf");
   benchCmd->add_option("-o,--output", bench.outDir, "directory for the whole-segment run");
   addPipelineOptions(benchCmd, bench.options, benchVolume, benchNoShell, benchNoDeform);
@@ -262,6 +264,7 @@ int main(int argc, char** argv) {
   if (*benchCmd) {
     if (const int rc = finishPipelineOptions(bench.options, benchVolume, benchNoShell, benchNoDeform)) return rc;
     bench.referenceAlpha = !benchNoRefAlpha;
+    bench.whole = !benchNoWhole;
     if (bench.repeats < 1 || bench.repeats > 100 || bench.faces < 0 || bench.faces > 50000000 || bench.referenceSets < 0) {
       std::fprintf(stderr, "parting: bench: --repeats must be in [1, 100], --faces and --reference-sets non-negative\n");
       return kExitBadInput;

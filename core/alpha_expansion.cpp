@@ -787,13 +787,14 @@ struct AlphaExpansionSolver::Impl {
     return r;
   }
 
-  void converge(const Progress& progress, bool report) {
+  void converge(const Progress& progress, bool report, int64_t maxExpansions = -1) {
     const int nl = std::max(1, numLabels());
+    const int64_t stop = maxExpansions < 0 ? std::numeric_limits<int64_t>::max() : stats.expansionsRun + maxExpansions;
     int cycles = 0, sinceReport = 0;
     for (;;) {
       progress.checkCancel();
       const ExpansionStep s = step();
-      if (s.converged || (s.cycleDone && ++cycles >= options.maxCycles)) break;
+      if (s.converged || (s.cycleDone && ++cycles >= options.maxCycles) || stats.expansionsRun >= stop) break;
       if (report && ++sinceReport >= 64) {
         sinceReport = 0;
         progress.report("segmentation", std::min(1.0, (cycles + double(pos) / nl) / std::max(1, options.maxCycles)));
@@ -801,9 +802,9 @@ struct AlphaExpansionSolver::Impl {
     }
   }
 
-  void run(const Progress& progress) {
+  void run(const Progress& progress, int64_t maxExpansions) {
     if (!initialized) initialize(1, StartLabeling::kSeamFreeFirst);
-    converge(progress, true);
+    converge(progress, true, maxExpansions);
     refreshEnergy();
     progress.report("segmentation", 1.0);
   }
@@ -1044,7 +1045,7 @@ void AlphaExpansionSolver::setLabeling(const std::vector<int>& labels, uint64_t 
 }
 
 ExpansionStep AlphaExpansionSolver::step() { return impl_->step(); }
-void AlphaExpansionSolver::run(const Progress& progress) { impl_->run(progress); }
+void AlphaExpansionSolver::run(const Progress& progress, int64_t maxExpansions) { impl_->run(progress, maxExpansions); }
 int AlphaExpansionSolver::removeLabels(const Progress& progress, int64_t maxExpansions) {
   return impl_->removeLabels(progress, maxExpansions);
 }

@@ -156,8 +156,11 @@ class AlphaExpansionSolver {
   void setLabeling(const std::vector<int>& labels, uint64_t seed);
   /// One expansion on the next label of the current order.
   ExpansionStep step();
-  /// Runs steps until converged or maxCycles; throws Cancelled if progress is cancelled.
-  void run(const Progress& progress = {});
+  /// Runs steps until converged or maxCycles, or until `maxExpansions`
+  /// expansions have run in this call (< 0: no limit; for a search that is
+  /// only worth continuing while it is cheaper than starting afresh). Throws
+  /// Cancelled if progress is cancelled.
+  void run(const Progress& progress = {}, int64_t maxExpansions = -1);
   /// Label-removal moves: for each label in use, smallest first, move its
   /// faces to neighbouring labels, let those labels re-expand, and keep
   /// the result if the energy fell, else restore; repeated while a pass

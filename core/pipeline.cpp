@@ -461,8 +461,17 @@ bool resegment(const PreparedMesh& mesh, const UserConstraints& constraints, con
     const SegmentationProblem problem = makeProblem(mesh, sets, constraints, options);
     AlphaExpansionSolver solver(problem);
     solver.setLabeling(relabelRemoved(mesh.topology, sets, r.segmentation.labels), options.seed + round);
-    solver.run(progress);
-    solver.removeLabels(progress, std::max<int64_t>(256, solver.stats().expansionsRun));
+    // Worth continuing only while cheaper than the fresh search below: when
+    // the relabelled faces leave many hard terms the continued search may
+    // never clear them (skull, 600 directions: 424-1,747 at the start, 8-29
+    // left after 2,000-3,600 expansions, and label removal among hard terms
+    // costs as much again: 65-110 s per round; the fresh search takes ~500
+    // expansions, 30 s). Small repairs finish well inside the budget (spot:
+    // 84-475 expansions, and label removal clears a last hard term there).
+    const int64_t budget = std::max<int64_t>(1024, 2 * r.segmentation.stats.expansionsRun);
+    solver.run(progress, budget);
+    const bool stuck = solver.energy().hard > 0 && solver.stats().expansionsRun >= budget;
+    if (!stuck) solver.removeLabels(progress, std::max<int64_t>(256, solver.stats().expansionsRun));
     next = {solver.labels(), solver.energy(), 0, solver.stats()};
     if (next.energy.hard > 0) {  // stuck from this start: search afresh on the smaller sets
       SegmentOptions sopt;

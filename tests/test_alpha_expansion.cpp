@@ -405,6 +405,22 @@ TEST(AlphaExpansion, ReferenceFromTheSameStartReachesTheSameEnergy) {
   }
 }
 
+TEST(AlphaExpansion, RunStopsAtItsExpansionBudget) {
+  Scene s = randomScene(8);
+  const SegmentationProblem p = s.problem(0.3, false);
+  AlphaExpansionSolver unbounded(p);
+  unbounded.initializeRandom(3);
+  unbounded.run();
+  ASSERT_GT(unbounded.stats().expansionsRun, 4) << "the scene needs a few expansions";
+  AlphaExpansionSolver capped(p);
+  capped.initializeRandom(3);
+  capped.run({}, 3);
+  EXPECT_EQ(capped.stats().expansionsRun, 3);
+  expectSameEnergy(capped.energy(), evaluateEnergy(p, capped.labels()));
+  capped.run({}, 1000000);  // continues from there to the same local minimum
+  EXPECT_EQ(capped.labels(), unbounded.labels());
+}
+
 TEST(AlphaExpansion, DeterministicForAnyThreadCount) {
   Scene s = randomScene(5);
   SegmentationProblem p = s.problem(0.3, true);
