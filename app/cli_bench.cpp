@@ -96,6 +96,30 @@ void printTable(const std::vector<Row>& rows) {
   }
 }
 
+/// The whole command as a user runs it: one restart, output and check
+/// included; *passed tells whether it ran and its output passed the check.
+Row wholeSegmentRow(const LoadedMesh& loaded, const UserConstraints& constraints, const PipelineOptions& options,
+                    const std::string& outDir, bool* passed) {
+  const std::string dir = outDir.empty() ? "parting-bench-out" : outDir;
+  bool checkOk = false;
+  std::string error;
+  Row row = measure("whole segment (1 restart)", 1, [&] {
+    PipelineOptions whole = options;
+    whole.restarts = 1;
+    try {
+      const PreparedMesh prepared = prepareMesh(loaded);
+      const PipelineResult result = runPipeline(prepared, constraints, whole);
+      writeOutputDirectory(dir, prepared, result, /*writeInputCopy=*/true);
+      checkOk = checkOutputDirectory(dir + "/input.obj", dir).ok;
+    } catch (const std::exception& e) {
+      error = e.what();  // e.g. infeasible constraints: still print the table measured so far
+    }
+  });
+  row.work = !error.empty() ? "FAILED: " + error : std::string("output + check ") + (checkOk ? "passed" : "FAILED");
+  *passed = error.empty() && checkOk;
+  return row;
+}
+
 }  // namespace
 
 int runBenchMrf(const BenchArgs& args) {
@@ -115,7 +139,8 @@ int runBenchMrf(const BenchArgs& args) {
       sopt.threads = args.options.threads;
       seg = segmentMrf(problem, sopt);
     }));
-    rows.back().work = std::to_string(seg.stats.expansionsRun) + " expansions run, " +
+    rows.back().work = std::to_string(seg.stats.labelsDominated) + " labels dominated, " +
+                       std::to_string(seg.stats.expansionsRun) + " expansions run, " +
                        std::to_string(seg.stats.expansionsSkipped) + " skipped, " + std::to_string(seg.stats.cycles) +
                        " cycles, E = " + std::to_string(seg.energy.finite()) + " (hard " + std::to_string(seg.energy.hard) + ")";
     printTable(rows);
@@ -282,25 +307,9 @@ int runBench(const BenchArgs& args) {
     }
 
     if (args.whole) {
-      // The whole command as a user runs it: one restart, output and check included.
-      const std::string outDir = args.outDir.empty() ? "parting-bench-out" : args.outDir;
-      bool checkOk = false;
-      std::string wholeError;
-      rows.push_back(measure("whole segment (1 restart)", 1, [&] {
-        PipelineOptions whole = o;
-        whole.restarts = 1;
-        try {
-          const PreparedMesh prepared = prepareMesh(loaded);
-          const PipelineResult result = runPipeline(prepared, constraints, whole);
-          writeOutputDirectory(outDir, prepared, result, /*writeInputCopy=*/true);
-          checkOk = checkOutputDirectory(outDir + "/input.obj", outDir).ok;
-        } catch (const std::exception& e) {
-          wholeError = e.what();  // e.g. infeasible constraints: still print the table measured so far
-        }
-      }));
-      rows.back().work = !wholeError.empty() ? "FAILED: " + wholeError
-                                             : std::string("output + check ") + (checkOk ? "passed" : "FAILED");
-      if (!checkOk) disagreements.push_back("the whole run failed or its output failed parting check");
+      bool passed = false;
+      rows.push_back(wholeSegmentRow(loaded, constraints, o, args.outDir, &passed));
+      if (!passed) disagreements.push_back("the whole run failed or its output failed parting check");
     }
 
     printTable(rows);

@@ -431,8 +431,8 @@ struct AlphaExpansionSolver::Impl {
   /// neighbour (fineGain's forcedHard; with no hard term near, none is
   /// fixable). Visits the edges of those labels' faces only, not of every
   /// variable as fineGain and pinKeepers do: an unused alpha must empty a
-  /// label to pay its own cost, and most that could (skull at 600
-  /// directions: ~3,600 per run, 45k variables each) end here.
+  /// label to pay its own cost (skull's MRF at 600 directions: a run took
+  /// 80.5 s without this test, 47.8 s with it, same labeling).
   double variableGain(int alpha, const NearCost& near, int n) {
     if (near.hard > 0) return HUGE_VAL;
     double gain = near.seam - (count[alpha] == 0 ? cost(alpha) : 0.0);
