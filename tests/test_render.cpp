@@ -311,7 +311,9 @@ TEST_F(RenderTest, LargeMeshFramesAreFastAfterUpload) {
   const double relabel = std::chrono::duration<double>(t3 - t2).count();
   std::printf("409k faces %dx%d: first frame %.3f s, steady %.3f s, relabel frame %.3f s\n", kW, kH, first, steady,
               relabel);
-  EXPECT_LT(steady, 2.0) << "llvmpipe on 2 cores; a GPU draws this in a millisecond";
+  // A responsiveness bound of the optimized build, scaled under the sanitizers
+  // like the editor's (the instrumented scene code runs several times slower).
+  EXPECT_LT(steady, 2.0 * test::kSanitizerSlowdown) << "llvmpipe on 2 cores; a GPU draws this in a millisecond";
 }
 
 }  // namespace
