@@ -323,7 +323,8 @@ void OptimizationWorker::loop() {
   };
 
   auto createSolver = [&] {
-    s.solver = std::make_unique<AlphaExpansionSolver>(makeProblem(*s.mesh, *s.sets, s.constraints, s.options));
+    s.solver = std::make_unique<AlphaExpansionSolver>(
+        AlphaExpansionSolver::prepare(makeProblem(*s.mesh, *s.sets, s.constraints, s.options), progress));
     std::vector<int> start;
     if (!s.randomStart && s.restore) start = matchLabels(s.restore->first, *s.restore->second, *s.sets);
     if (!start.empty()) {

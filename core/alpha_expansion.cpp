@@ -1018,8 +1018,9 @@ AlphaExpansionSolver::AlphaExpansionSolver(std::shared_ptr<const Model> model, c
     : impl_(std::make_unique<Impl>(std::move(model), options)) {}
 AlphaExpansionSolver::~AlphaExpansionSolver() = default;
 
-std::shared_ptr<const LabelingModel> AlphaExpansionSolver::prepare(const SegmentationProblem& problem) {
-  return LabelingModel::fromSegmentation(problem, true);
+std::shared_ptr<const LabelingModel> AlphaExpansionSolver::prepare(const SegmentationProblem& problem,
+                                                                   const Progress& progress) {
+  return LabelingModel::fromSegmentation(problem, true, progress);
 }
 std::shared_ptr<const LabelingModel> AlphaExpansionSolver::prepare(const MrfProblem& problem) {
   return LabelingModel::fromMrf(problem, true);

@@ -136,7 +136,9 @@ class AlphaExpansionSolver {
   /// and flags; per interior edge: faces, length, tangents), prepared once and
   /// shared read-only by several solvers, e.g. the restarts of `segment()`.
   using Model = LabelingModel;
-  static std::shared_ptr<const Model> prepare(const SegmentationProblem& problem);
+  /// Throws Cancelled if progress is cancelled (the dominance test can take a
+  /// while where many large sets nearly nest).
+  static std::shared_ptr<const Model> prepare(const SegmentationProblem& problem, const Progress& progress = {});
   static std::shared_ptr<const Model> prepare(const MrfProblem& problem);
   /// Solver on a prepared model; constraints, lambda and shell start as the model's problem had them.
   AlphaExpansionSolver(std::shared_ptr<const Model> model, const AlphaExpansionOptions& options = {});

@@ -4,12 +4,15 @@
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
+#include <array>
 #include <atomic>
 
 namespace parting {
 namespace {
 
 using Label = LabelingModel::Label;
+
+constexpr int kProbes = 8;            // faces of a label looked up in a candidate dominator before the full test
 
 /// First index in [from, size) of L whose face is >= f, by galloping: the
 /// faces of a dominated label are visited in ascending order, so each search
@@ -40,6 +43,9 @@ Cover covers(const Label& B, const Label& A) {
   return equivalent ? Cover::kEquivalent : Cover::kStrict;
 }
 
+/// Is face f in label L?
+bool holds(const Label& L, int f) { return std::binary_search(L.faces, L.faces + L.size, f); }
+
 /// Per face: the number of labels holding it.
 std::vector<int> labelsPerFace(const LabelingModel& m) {
   tbb::enumerable_thread_specific<std::vector<int>> local([&] { return std::vector<int>(m.numFaces, 0); });
@@ -57,23 +63,39 @@ std::vector<int> labelsPerFace(const LabelingModel& m) {
 
 }  // namespace
 
-std::vector<uint8_t> dominatedLabels(const LabelingModel& m) {
+std::vector<uint8_t> dominatedLabels(const LabelingModel& m, const Progress& progress) {
   const int nl = static_cast<int>(m.labels.size());
   std::vector<uint8_t> dominated(nl, 0);
   if (m.base.shell || m.seamCost != SeamCost::Length || nl < 2) return dominated;
 
-  // A dominator holds every face of A, in particular A's rarest one: only the
-  // labels holding that face need testing.
+  // A dominator holds every face of A, in particular A's rarest face: only
+  // the labels holding it need testing. A test first looks up a few more
+  // probes, the rarest face of each of kProbes runs of A's (ascending) faces:
+  // rare faces lie on A's rim, where the sets of neighbouring directions
+  // differ, and runs of face indices spread them over the rim, so that most
+  // candidates are rejected in a few binary searches instead of a walk over
+  // A. (2,100 caps of a 2,208-face sphere at 2,000 directions: 1.2 s with
+  // the rarest face alone.)
   const std::vector<int> count = labelsPerFace(m);
-  std::vector<int> rare(nl, -1);
-  std::vector<uint8_t> isRare(m.numFaces, 0);
+  std::vector<std::array<int, kProbes>> probes(nl);
   tbb::parallel_for(0, nl, [&](int l) {
+    std::array<int, kProbes>& p = probes[l];
+    p.fill(-1);
     const Label& L = m.labels[l];
-    for (int i = 0; i < L.size; ++i)
-      if (rare[l] < 0 || count[L.faces[i]] < count[rare[l]]) rare[l] = L.faces[i];
+    for (int i = 0; i < L.size; ++i) {
+      int& best = p[static_cast<int64_t>(i) * kProbes / L.size];
+      if (best < 0 || count[L.faces[i]] < count[best]) best = L.faces[i];
+    }
+    std::swap(p[0], *std::min_element(p.begin(), p.end(), [&](int f, int g) {  // the rarest first
+      return g < 0 || (f >= 0 && count[f] < count[g]);
+    }));
   });
-  for (int l = 0; l < nl; ++l)
+  std::vector<int> rare(nl);
+  std::vector<uint8_t> isRare(m.numFaces, 0);
+  for (int l = 0; l < nl; ++l) {
+    rare[l] = probes[l][0];
     if (rare[l] >= 0) isRare[rare[l]] = 1;
+  }
 
   // CSR of the labels holding each rare face (its size is that face's count).
   std::vector<int64_t> offset(m.numFaces + 1, 0);
@@ -90,11 +112,15 @@ std::vector<uint8_t> dominatedLabels(const LabelingModel& m) {
   // The verdict of each label is a plain "exists", so the holders' order
   // (which depends on scheduling) does not matter.
   tbb::parallel_for(0, nl, [&](int a) {
+    progress.checkCancel();  // the editor's worker must stop within 100 ms
     const int f = rare[a];
     if (f < 0) return;  // an empty label is never used anyway
     for (int64_t k = offset[f]; k < offset[f + 1]; ++k) {
       const int b = holders[k];
-      if (b == a) continue;
+      if (b == a || m.labels[b].size < m.labels[a].size) continue;
+      bool maybe = true;
+      for (int p = 1; p < kProbes && maybe && probes[a][p] >= 0; ++p) maybe = holds(m.labels[b], probes[a][p]);
+      if (!maybe) continue;
       const Cover c = covers(m.labels[b], m.labels[a]);
       if (c == Cover::kStrict || (c == Cover::kEquivalent && b < a)) {
         dominated[a] = 1;

@@ -19,6 +19,7 @@
 #pragma once
 
 #include "core/mrf_io.h"
+#include "core/progress.h"
 
 #include <cstdint>
 #include <vector>
@@ -32,7 +33,8 @@ namespace parting {
 /// the labels holding its rarest face, each stopping at the first face that
 /// is missing; labels are processed in parallel, the result does not depend
 /// on the thread count. Returns all zeros when the problem's pairwise term
-/// reads directions (shell, or SeamCost::Planar).
-std::vector<uint8_t> dominatedLabels(const LabelingModel& model);
+/// reads directions (shell, or SeamCost::Planar). Throws Cancelled if
+/// progress is cancelled.
+std::vector<uint8_t> dominatedLabels(const LabelingModel& model, const Progress& progress = {});
 
 }  // namespace parting

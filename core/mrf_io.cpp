@@ -107,7 +107,7 @@ void buildLabelBlocks(LabelingModel& m) {
   });
 }
 
-void finishModel(LabelingModel& m, bool withBlocks) {
+void finishModel(LabelingModel& m, bool withBlocks, const Progress& progress = {}) {
   buildAdjacency(m);
   m.totalWeight = 0.0;
   m.maxLabelSize = 0;
@@ -119,13 +119,14 @@ void finishModel(LabelingModel& m, bool withBlocks) {
   if (withBlocks) {
     buildFaceBlocks(m);
     buildLabelBlocks(m);
-    m.dominated = dominatedLabels(m);
+    m.dominated = dominatedLabels(m, progress);
   }
 }
 
 }  // namespace
 
-std::shared_ptr<LabelingModel> LabelingModel::fromSegmentation(const SegmentationProblem& p, bool withBlocks) {
+std::shared_ptr<LabelingModel> LabelingModel::fromSegmentation(const SegmentationProblem& p, bool withBlocks,
+                                                                const Progress& progress) {
   if (!p.mesh || !p.topology || !p.sets) throw InputError("segmentation problem without mesh, topology or sets");
   auto m = std::make_shared<LabelingModel>();
   m->base = p;
@@ -154,7 +155,7 @@ std::shared_ptr<LabelingModel> LabelingModel::fromSegmentation(const Segmentatio
   for (int f = 0; f < m->numFaces; ++f)
     for (int g : p.topology->faceNeighbors[f])
       if (g < 0) m->boundary[f] = 1;
-  finishModel(*m, withBlocks);
+  finishModel(*m, withBlocks, progress);
   return m;
 }
 

@@ -81,7 +81,8 @@ struct LabelingModel {
 
   /// Validates (InputError naming the set / edge) and builds; the solver's
   /// data (blocks, dominated labels) only if asked.
-  static std::shared_ptr<LabelingModel> fromSegmentation(const SegmentationProblem& problem, bool withBlocks = true);
+  static std::shared_ptr<LabelingModel> fromSegmentation(const SegmentationProblem& problem, bool withBlocks = true,
+                                                         const Progress& progress = {});
   static std::shared_ptr<LabelingModel> fromMrf(const MrfProblem& problem, bool withBlocks = true);
 
   /// Per-face FaceMaskBit masks for the given user constraints (empty masks = none).

@@ -4,10 +4,12 @@
 #include "core/label_dominance.h"
 
 #include "core/alpha_expansion.h"
+#include "core/errors.h"
 #include "core/mrf_io.h"
 
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <cmath>
 #include <random>
 
@@ -71,6 +73,19 @@ TEST(LabelDominance, NothingIsDominatedWhenThePairwiseTermReadsDirections) {
   const std::vector<uint8_t> d = dominatedOf(p);
   EXPECT_EQ(std::count(d.begin(), d.end(), 1), 0);
   EXPECT_TRUE(LabelingModel::fromMrf(handMade(), false)->dominated.empty()) << "no solver data asked for";
+}
+
+TEST(LabelDominance, CanBeCancelled) {
+  // The editor's worker prepares the solver on its own thread and must stop within 100 ms.
+  const MrfProblem problem = handMade();  // the model points into it
+  const auto model = LabelingModel::fromMrf(problem, false);
+  std::atomic<bool> cancel{true};
+  Progress progress;
+  progress.cancel = &cancel;
+  EXPECT_THROW(dominatedLabels(*model, progress), Cancelled);
+  cancel = false;
+  const std::vector<uint8_t> d = dominatedLabels(*model, progress);
+  EXPECT_EQ(std::count(d.begin(), d.end(), 1), 5);
 }
 
 /// A random problem on a strip: two overlapping intervals that need a seam
