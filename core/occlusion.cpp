@@ -72,8 +72,9 @@ struct Scratch {
   std::vector<int> next, order, stack;
   std::vector<char> visited;
   std::vector<AngularItem> items;
-  std::vector<Face> tris, back;
-  std::vector<int> backEntry;
+  std::vector<Face> tris;
+  std::vector<Face> againstTris;   ///< the against faces, indexed by againstQuery
+  std::vector<int> againstEntry;   ///< their entries in the set
   std::vector<char> hitBack, isAgainst;
   std::vector<int> found;
   std::vector<uint8_t> contact;   ///< per entry: SegmentQuery contact bits, kDegenerate
@@ -81,7 +82,7 @@ struct Scratch {
   std::vector<std::pair<int, int>> pairs;
   OverlapScratch overlap;
   SegmentQuery boundaryQuery;
-  TriangleQuery faceQuery;
+  TriangleQuery faceQuery, againstQuery;
 };
 
 /// Everything one set's marking needs.
@@ -316,7 +317,7 @@ void markFull(SetContext& c) {
 }
 
 constexpr uint8_t kDegenerate = 16;  ///< contact bit: zero projected area (overlaps nothing)
-constexpr uint8_t kNoRegion = SegmentQuery::kInterior | kDegenerate;
+constexpr uint8_t kNoRegion = kContactInterior | kDegenerate;
 
 /// Indexes all faces of the set (projected) in s.faceQuery, entry order.
 void indexFaces(SetContext& c) {
@@ -329,27 +330,34 @@ void indexFaces(SetContext& c) {
   s.faceQuery.build(s.proj, s.tris);
 }
 
-/// Contact bits per entry: which faces' interiors (kInterior) and edges
-/// (kEdge0 << k) a projected boundary segment meets; kDegenerate for zero area.
+/// Contact bits per entry: which faces' interiors (kContactInterior) and
+/// edges (kContactEdge0 << k) a projected boundary segment meets; kDegenerate
+/// for zero area.
+///
+/// A boundary edge through the interior of face f overlaps f with the face g
+/// it bounds: f covers a disk around the contact point, g (non-degenerate)
+/// part of every disk around a point of its edge. Both are marked here, which
+/// spares most dirty faces their search in markAgainstPairs.
 void findBoundaryContacts(SetContext& c) {
   Scratch& s = c.s;
   const size_t n = c.set.faces.size();
   s.contact.assign(n, 0);
   for (size_t i = 0; i < n; ++i)
     if (s.faceQuery.sign(static_cast<int>(i)) == 0) s.contact[i] = kDegenerate;
-  for (const auto& seg : s.segments) {
-    const Vec2 &p = s.proj[seg[0]], &q = s.proj[seg[1]];
+  for (size_t b = 0; b < s.segments.size(); ++b) {
+    const Vec2 &p = s.proj[s.segments[b][0]], &q = s.proj[s.segments[b][1]];
+    const int owner = s.entryOf[s.boundary[b].face] - 1;
     s.found.clear();
     s.faceQuery.candidates(p.cwiseMin(q), p.cwiseMax(q), s.found);
     for (int i : s.found) {
       const Face& t = s.tris[i];
-      const Vec2 &a = s.proj[t[0]], &b = s.proj[t[1]], &e = s.proj[t[2]];
-      if (!(s.contact[i] & SegmentQuery::kInterior) && segmentMeetsTriangleInterior(p, q, a, b, e))
-        s.contact[i] |= SegmentQuery::kInterior;
-      const Vec2* corner[3] = {&a, &b, &e};
-      for (int k = 0; k < 3; ++k)
-        if (!(s.contact[i] & (SegmentQuery::kEdge0 << k)) && segmentsIntersect2D(*corner[k], *corner[(k + 1) % 3], p, q))
-          s.contact[i] |= static_cast<uint8_t>(SegmentQuery::kEdge0 << k);
+      const Vec2 corners[3] = {s.proj[t[0]], s.proj[t[1]], s.proj[t[2]]};
+      const uint8_t bits = segmentTriangleContact(p, q, corners, s.faceQuery.sign(i));
+      s.contact[i] |= bits;
+      if ((bits & kContactInterior) && s.faceQuery.sign(owner) != 0) {
+        c.set.flags[i] |= kOccluded;
+        c.set.flags[owner] |= kOccluded;
+      }
     }
   }
 }
@@ -374,7 +382,7 @@ void growRegion(SetContext& c, int seed, int id) {
   for (size_t q = 0; q < s.queue.size(); ++q) {
     const int i = s.queue[q], f = c.set.faces[i];
     for (int k = 0; k < 3; ++k) {
-      if (s.contact[i] & (SegmentQuery::kEdge0 << k)) continue;
+      if (s.contact[i] & (kContactEdge0 << k)) continue;
       const int g = c.topo.faceNeighbors[f][k];
       const int j = g >= 0 ? s.entryOf[g] - 1 : -1;
       if (j < 0 || s.region[j] >= 0 || (s.contact[j] & kNoRegion)) continue;
@@ -396,7 +404,7 @@ void markByWinding(SetContext& c) {
   s.region.assign(n, -1);
   int regions = 0;
   for (int seed = 0; seed < n; ++seed) {
-    if (s.contact[seed] & SegmentQuery::kInterior) s.isAgainst[seed] = 1;
+    if (s.contact[seed] & kContactInterior) s.isAgainst[seed] = 1;
     if (s.region[seed] >= 0 || (s.contact[seed] & kNoRegion)) continue;
     growRegion(c, seed, regions++);
     Vec2 p;
@@ -410,25 +418,35 @@ void markByWinding(SetContext& c) {
   }
 }
 
-/// Exact pair tests where the winding argument does not decide: every pair
-/// with an "against" face (back: d.n < 0 or nearly 0; dirty) is tested once;
-/// pairs of two other faces cannot overlap outside regions with s >= 2.
+/// Exact tests where the winding argument does not decide. A face is
+/// occluded iff it overlaps another face of the set, and two faces that are
+/// neither "against" (back: d.n < 0 or nearly 0; dirty) can only overlap
+/// inside regions with s >= 2, which are marked already. So every face still
+/// unmarked needs one overlapping partner, searched among all faces for an
+/// against face and among the against faces for any other, and each search
+/// stops at its first hit (marking both). Near a fold seen edge-on dozens of
+/// boxes pile up; most faces there are settled by a test or two.
 void markAgainstPairs(SetContext& c) {
   Scratch& s = c.s;
   const int n = static_cast<int>(c.set.faces.size());
+  auto occluded = [&](int i) { return (c.set.flags[i] & kOccluded) != 0; };
+  auto mark = [&](int i, int j) { c.set.flags[i] |= kOccluded, c.set.flags[j] |= kOccluded; };
+  s.againstTris.clear();
+  s.againstEntry.clear();
   for (int a = 0; a < n; ++a) {
     if (!s.isAgainst[a] || s.faceQuery.sign(a) == 0) continue;
-    const Face& t = s.tris[a];
-    const Vec2 &p0 = s.proj[t[0]], &p1 = s.proj[t[1]], &p2 = s.proj[t[2]];
-    s.found.clear();
-    s.faceQuery.candidates(p0.cwiseMin(p1).cwiseMin(p2), p0.cwiseMax(p1).cwiseMax(p2), s.found);
-    for (int j : s.found) {
-      if (j == a || (s.isAgainst[j] && j < a)) continue;  // each pair once
-      if ((c.set.flags[a] & kOccluded) && (c.set.flags[j] & kOccluded)) continue;
-      if (!s.faceQuery.overlaps(t, s.faceQuery.sign(a), j)) continue;
-      c.set.flags[a] |= kOccluded;
-      c.set.flags[j] |= kOccluded;
-    }
+    s.againstTris.push_back(s.tris[a]);
+    s.againstEntry.push_back(a);
+    if (occluded(a)) continue;
+    const int j = s.faceQuery.firstOverlap(s.tris[a], s.faceQuery.sign(a), a);
+    if (j >= 0) mark(a, j);
+  }
+  if (s.againstTris.empty()) return;
+  s.againstQuery.build(s.proj, s.againstTris);
+  for (int x = 0; x < n; ++x) {
+    if (s.isAgainst[x] || occluded(x) || s.faceQuery.sign(x) == 0) continue;
+    const int k = s.againstQuery.firstOverlap(s.tris[x], s.faceQuery.sign(x));
+    if (k >= 0) mark(x, s.againstEntry[k]);
   }
 }
 

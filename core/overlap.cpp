@@ -522,32 +522,6 @@ int SegmentQuery::windingNumber(const Vec2& p) const {
   return winding;
 }
 
-uint8_t SegmentQuery::triangleContact(const Face& tri) const {
-  const Impl& s = *impl_;
-  if (s.ids.empty()) return 0;
-  const std::vector<Vec2>& P = *s.points;
-  const Vec2 t[3] = {P[tri[0]], P[tri[1]], P[tri[2]]};
-  const Box tb = triangleBox(t[0], t[1], t[2]);
-  if (!boxesOverlapClosed(tb, s.grid.domain())) return 0;
-  const int sign = orient(t[0], t[1], t[2]);
-  const CellRange tr = s.grid.rangeOf(tb);
-  uint8_t bits = 0;
-  for (int y = tr.y0; y <= tr.y1; ++y)
-    for (int x = tr.x0; x <= tr.x1; ++x) {
-      const int c = s.grid.cell(x, y);
-      for (const int* it = s.grid.begin(c); it != s.grid.end(c); ++it) {
-        const int i = *it;
-        if (!boxesOverlapClosed(tb, s.boxes[i]) || s.grid.firstCommonCell(tr, s.grid.range(i)) != c) continue;
-        const Vec2 &s0 = P[(*s.segments)[i][0]], &s1 = P[(*s.segments)[i][1]];
-        if (sign != 0 && !(bits & kInterior) && segmentMeetsOpenTriangle(s0, s1, t, sign)) bits |= kInterior;
-        for (int k = 0; k < 3; ++k)
-          if (!(bits & (kEdge0 << k)) && segmentsIntersect2D(t[k], t[(k + 1) % 3], s0, s1))
-            bits |= static_cast<uint8_t>(kEdge0 << k);
-      }
-    }
-  return bits;
-}
-
 struct TriangleQuery::Impl {
   const std::vector<Vec2>* points = nullptr;
   const std::vector<Face>* tris = nullptr;
@@ -592,6 +566,28 @@ bool TriangleQuery::overlaps(const Face& t, int tSign, int j) const {
   return indexedOverlap(*s.points, t, tSign, (*s.tris)[j], s.list.sign[j]);
 }
 
+int TriangleQuery::firstOverlap(const Face& t, int tSign, int exclude) const {
+  const Impl& s = *impl_;
+  if (s.list.ids.empty()) return -1;
+  const std::vector<Vec2>& P = *s.points;
+  const Box q = triangleBox(P[t[0]], P[t[1]], P[t[2]]);
+  if (!boxesOverlapClosed(q, s.grid.domain())) return -1;
+  const CellRange qr = s.grid.rangeOf(q);
+  const bool oneCell = qr.count() == 1;
+  for (int y = qr.y0; y <= qr.y1; ++y)
+    for (int x = qr.x0; x <= qr.x1; ++x) {
+      const int c = s.grid.cell(x, y);
+      for (const int* it = s.grid.begin(c); it != s.grid.end(c); ++it) {
+        const int j = *it;
+        if (j == exclude || !boxesOverlapClosed(q, s.list.boxes[j])) continue;
+        if (!oneCell && s.grid.firstCommonCell(qr, s.grid.range(j)) != c) continue;  // tested in another cell
+        ++s.tests;
+        if (indexedOverlap(P, t, tSign, (*s.tris)[j], s.list.sign[j])) return j;
+      }
+    }
+  return -1;
+}
+
 void TriangleQuery::pairsWithin(std::vector<std::pair<int, int>>& pairs) const {
   const Impl& s = *impl_;
   pairs.clear();
@@ -604,10 +600,39 @@ void TriangleQuery::pairsWithin(std::vector<std::pair<int, int>>& pairs) const {
 
 int64_t TriangleQuery::exactTests() const { return impl_->tests; }
 
-bool segmentMeetsTriangleInterior(const Vec2& s0, const Vec2& s1, const Vec2& a, const Vec2& b, const Vec2& c) {
-  const int sign = orient(a, b, c);
-  const Vec2 t[3] = {a, b, c};
-  return sign != 0 && segmentMeetsOpenTriangle(s0, s1, t, sign);
+namespace {
+
+/// Cheap exact rejection before the contact tests: the triangle lies in one
+/// closed half-plane of the segment's line and touches the line at most in
+/// one vertex that is an endpoint of the segment (a mesh neighbour sharing
+/// it, the common case). Then the segment meets neither its interior nor an
+/// edge other than in that shared endpoint.
+bool segmentMissesTriangle(const Vec2& s0, const Vec2& s1, const Vec2* t) {
+  int positive = 0, negative = 0, shared = 0;
+  for (int k = 0; k < 3; ++k) {
+    const int o = orient(s0, s1, t[k]);
+    if (o > 0) {
+      ++positive;
+    } else if (o < 0) {
+      ++negative;
+    } else if (samePoint(t[k], s0) || samePoint(t[k], s1)) {
+      ++shared;
+    } else {
+      return false;  // a vertex on the line elsewhere: leave it to the full tests
+    }
+  }
+  return shared <= 1 && (positive == 0 || negative == 0);
+}
+
+}  // namespace
+
+uint8_t segmentTriangleContact(const Vec2& s0, const Vec2& s1, const Vec2* t, int sign) {
+  if (segmentMissesTriangle(s0, s1, t)) return 0;
+  uint8_t bits = 0;
+  if (sign != 0 && segmentMeetsOpenTriangle(s0, s1, t, sign)) bits |= kContactInterior;
+  for (int k = 0; k < 3; ++k)
+    if (segmentsIntersect2D(t[k], t[(k + 1) % 3], s0, s1)) bits |= static_cast<uint8_t>(kContactEdge0 << k);
+  return bits;
 }
 
 }  // namespace parting

@@ -94,19 +94,12 @@ class SegmentQuery {
   SegmentQuery(SegmentQuery&&) noexcept;
   SegmentQuery& operator=(SegmentQuery&&) noexcept;
 
-  /// Bits of triangleContact().
-  enum Contact : uint8_t { kInterior = 1, kEdge0 = 2, kEdge1 = 4, kEdge2 = 8 };
-
   /// Indexes `segments` (tail, head) into `points`; both are used by reference
   /// until the next build.
   void build(const std::vector<Vec2>& points, const std::vector<std::array<int, 2>>& segments);
   /// Exact winding number around p of the segments read as a closed 1-chain
   /// (e.g. the boundary of a surface patch). p must lie on no segment.
   int windingNumber(const Vec2& p) const;
-  /// For triangle t (indices into the same points): kInterior when a segment
-  /// meets its open interior (never for a zero-area t), kEdge0 << k when a
-  /// segment meets edge (t[k], t[k+1]) other than in a shared endpoint.
-  uint8_t triangleContact(const Face& t) const;
 
  private:
   struct Impl;
@@ -133,6 +126,11 @@ class TriangleQuery {
   /// Exact positive-area overlap of triangle t (orientation tSign != 0) and
   /// indexed triangle j, with the index-sharing shortcuts (shared edge or vertex).
   bool overlaps(const Face& t, int tSign, int j) const;
+  /// An indexed triangle other than `exclude` that overlaps triangle t
+  /// (orientation tSign != 0) with positive area, or -1. Stops at the first
+  /// one found: for "does t overlap anything", far cheaper than candidates()
+  /// plus overlaps() where many boxes pile up (folds seen edge-on).
+  int firstOverlap(const Face& t, int tSign, int exclude = -1) const;
   /// All overlapping pairs (i, j), i < j, among the indexed triangles, into `pairs` (cleared, sorted).
   void pairsWithin(std::vector<std::pair<int, int>>& pairs) const;
   /// Statistics: exact pair tests run since construction.
@@ -143,8 +141,13 @@ class TriangleQuery {
   std::unique_ptr<Impl> impl_;
 };
 
-/// Exact: the closed segment (s0, s1) meets the open interior of triangle (a, b, c).
-/// Never for a zero-area triangle.
-bool segmentMeetsTriangleInterior(const Vec2& s0, const Vec2& s1, const Vec2& a, const Vec2& b, const Vec2& c);
+/// Bits of segmentTriangleContact().
+enum SegmentContact : uint8_t { kContactInterior = 1, kContactEdge0 = 2, kContactEdge1 = 4, kContactEdge2 = 8 };
+
+/// Exact: how the closed segment (s0, s1) meets triangle t, whose exact
+/// orientation is `sign`: kContactInterior when it meets the open interior
+/// (never for sign 0), kContactEdge0 << k when it meets edge (t[k], t[k+1])
+/// other than in a shared endpoint.
+uint8_t segmentTriangleContact(const Vec2& s0, const Vec2& s1, const Vec2* t, int sign);
 
 }  // namespace parting

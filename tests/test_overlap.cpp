@@ -93,6 +93,69 @@ TEST(SegmentsIntersect2D, Cases) {
   EXPECT_FALSE(segmentsIntersect2D({0, 0}, {1, 1}, {2, 2}, {1, 1}));
 }
 
+// Reference for the interior bit on integer points: clip the segment's
+// parameter t in [0, 1] exactly against the three open half-planes.
+bool segmentMeetsOpenInteriorReference(const int64_t* s0, const int64_t* s1, const int64_t (*t)[2]) {
+  auto cross = [](const int64_t* a, const int64_t* b, const int64_t* p) {
+    return (b[0] - a[0]) * (p[1] - a[1]) - (b[1] - a[1]) * (p[0] - a[0]);
+  };
+  const int64_t area = cross(t[0], t[1], t[2]);
+  if (area == 0) return false;
+  const int64_t sign = area > 0 ? 1 : -1;
+  // Bounds as fractions num/den (den > 0) with an "open" flag.
+  int64_t loNum = 0, loDen = 1, hiNum = 1, hiDen = 1;
+  bool loOpen = false, hiOpen = false;
+  for (int k = 0; k < 3; ++k) {
+    const int64_t g0 = sign * cross(t[k], t[(k + 1) % 3], s0), g1 = sign * cross(t[k], t[(k + 1) % 3], s1);
+    if (g0 == g1) {
+      if (g0 <= 0) return false;
+      continue;
+    }
+    // g(t) = g0 + t (g1 - g0) > 0 at t vs r = -g0 / (g1 - g0).
+    int64_t num = -g0, den = g1 - g0;
+    const bool rising = den > 0;
+    if (den < 0) num = -num, den = -den;
+    if (rising) {
+      const int64_t c = num * loDen - loNum * den;  // r vs lo
+      if (c > 0 || (c == 0 && !loOpen)) loNum = num, loDen = den, loOpen = true;
+    } else {
+      const int64_t c = num * hiDen - hiNum * den;  // r vs hi
+      if (c < 0 || (c == 0 && !hiOpen)) hiNum = num, hiDen = den, hiOpen = true;
+    }
+  }
+  const int64_t c = loNum * hiDen - hiNum * loDen;
+  return c < 0 || (c == 0 && !loOpen && !hiOpen);
+}
+
+TEST(SegmentTriangleContact, MatchesExactClippingOnAGrid) {
+  // Small integer coordinates: shared endpoints, collinear vertices, segments
+  // along edges and zero-area triangles all occur many times.
+  std::mt19937 rng(7);
+  std::uniform_int_distribution<int> coord(0, 3);
+  int interior = 0, edges = 0, none = 0;
+  for (int trial = 0; trial < 200000; ++trial) {
+    int64_t p[5][2];
+    for (auto& q : p) q[0] = coord(rng), q[1] = coord(rng);
+    const Vec2 v[5] = {{double(p[0][0]), double(p[0][1])}, {double(p[1][0]), double(p[1][1])},
+                       {double(p[2][0]), double(p[2][1])}, {double(p[3][0]), double(p[3][1])},
+                       {double(p[4][0]), double(p[4][1])}};
+    const int sign = orientation2D(v[0], v[1], v[2]);
+    const uint8_t bits = segmentTriangleContact(v[3], v[4], v, sign);
+    const bool expectInterior = segmentMeetsOpenInteriorReference(p[3], p[4], p);
+    ASSERT_EQ((bits & kContactInterior) != 0, expectInterior) << "trial " << trial;
+    for (int k = 0; k < 3; ++k)
+      ASSERT_EQ((bits & (kContactEdge0 << k)) != 0, segmentsIntersect2D(v[k], v[(k + 1) % 3], v[3], v[4]))
+          << "trial " << trial << " edge " << k;
+    interior += expectInterior;
+    edges += (bits & ~kContactInterior) != 0;
+    none += bits == 0;
+  }
+  // Every kind of answer occurred, so the comparison means something.
+  EXPECT_GT(interior, 10000);
+  EXPECT_GT(edges, 10000);
+  EXPECT_GT(none, 10000);
+}
+
 // Random triangle soups: the grid broad phase must equal brute force.
 struct Soup {
   std::vector<Vec2> points;
