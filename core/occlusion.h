@@ -10,7 +10,11 @@
 // s(p) <= 1, so two faces covering p imply a back face covering p: only front
 // faces against back faces (and back against back) need testing, and a set
 // without back faces has no overlap at all (Lipman's result cited in Sec 3).
-// Otherwise the full pairwise grid test runs on the set.
+// Otherwise s is constant on each region of faces the projected boundary does
+// not enter: regions with s >= 2 are occluded throughout, and exact tests
+// remain only for pairs with a back face or a face the boundary enters.
+// Either way a face needs one overlapping partner, so each search stops at
+// its first hit.
 #pragma once
 
 #include "core/face_sets.h"
