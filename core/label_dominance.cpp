@@ -90,12 +90,10 @@ std::vector<uint8_t> dominatedLabels(const LabelingModel& m, const Progress& pro
       return g < 0 || (f >= 0 && count[f] < count[g]);
     }));
   });
-  std::vector<int> rare(nl);
+  auto rarest = [&](int l) { return probes[l][0]; };
   std::vector<uint8_t> isRare(m.numFaces, 0);
-  for (int l = 0; l < nl; ++l) {
-    rare[l] = probes[l][0];
-    if (rare[l] >= 0) isRare[rare[l]] = 1;
-  }
+  for (int l = 0; l < nl; ++l)
+    if (rarest(l) >= 0) isRare[rarest(l)] = 1;
 
   // CSR of the labels holding each rare face (its size is that face's count).
   std::vector<int64_t> offset(m.numFaces + 1, 0);
@@ -113,7 +111,7 @@ std::vector<uint8_t> dominatedLabels(const LabelingModel& m, const Progress& pro
   // (which depends on scheduling) does not matter.
   tbb::parallel_for(0, nl, [&](int a) {
     progress.checkCancel();  // the editor's worker must stop within 100 ms
-    const int f = rare[a];
+    const int f = rarest(a);
     if (f < 0) return;  // an empty label is never used anyway
     for (int64_t k = offset[f]; k < offset[f + 1]; ++k) {
       const int b = holders[k];
