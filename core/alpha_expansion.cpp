@@ -207,7 +207,7 @@ struct AlphaExpansionSolver::Impl {
   // seam length the cost is the slot's length, so the edge record (88 bytes)
   // is not loaded at all.
   PairCost slotCost(int k, int f, int lf, bool sf, int lo, bool so) const {
-    if (!problem.shell) return lf == lo ? kSame : (sf || so) ? kHard : kSeam;
+    if (!problem.shell) return LabelingModel::flagCost(lf, sf, lo, so);
     return costAt(model->edges[model->adjEdge[k]], f, lf, sf, lo, so);
   }
   double slotSeam(int k, PairCost c, int lf, int lo) const {  // seamValue is symmetric in its labels

@@ -94,12 +94,17 @@ struct LabelingModel {
   }
   /// Eq. 7: may no edge of the face be a seam under that entry's label?
   static bool entryNoSeam(uint8_t flag, uint8_t mask) { return flag != 0 || (mask & kMaskUserNoSeam); }
+  /// Eq. 7 without the shell constraint: it reads only the two labels and flags.
+  static PairCost flagCost(int la, bool sa, int lb, bool sb) {
+    if (la == lb) return kSame;
+    return sa || sb ? kHard : kSeam;
+  }
   /// Eq. 7 for edge e with label la (no-seam sa) on e.f and lb (no-seam sb) on e.g.
   PairCost pairCost(const SeamEdge& e, int la, bool sa, int lb, bool sb, bool shell) const {
-    if (la == lb) return kSame;
-    if (sa || sb) return kHard;
+    const PairCost c = flagCost(la, sa, lb, sb);
+    if (c != kSeam || !shell) return c;
     // Eq. 4: each side's tangent against the *other* side's direction.
-    if (shell && (labels[lb].direction.dot(e.tf) < 0.0 || labels[la].direction.dot(e.tg) < 0.0)) return kHard;
+    if (labels[lb].direction.dot(e.tf) < 0.0 || labels[la].direction.dot(e.tg) < 0.0) return kHard;
     return kSeam;
   }
   /// The finite cost of a seam on e between la (on e.f) and lb (on e.g), la != lb.
