@@ -560,12 +560,6 @@ void TriangleQuery::candidates(const Vec2& lo, const Vec2& hi, std::vector<int>&
     }
 }
 
-bool TriangleQuery::overlaps(const Face& t, int tSign, int j) const {
-  const Impl& s = *impl_;
-  ++s.tests;
-  return indexedOverlap(*s.points, t, tSign, (*s.tris)[j], s.list.sign[j]);
-}
-
 int TriangleQuery::firstOverlap(const Face& t, int tSign, int exclude) const {
   const Impl& s = *impl_;
   if (s.list.ids.empty()) return -1;
@@ -586,16 +580,6 @@ int TriangleQuery::firstOverlap(const Face& t, int tSign, int exclude) const {
       }
     }
   return -1;
-}
-
-void TriangleQuery::pairsWithin(std::vector<std::pair<int, int>>& pairs) const {
-  const Impl& s = *impl_;
-  pairs.clear();
-  forEachGridPair(s.grid, s.list.boxes, 0, s.grid.numCells(), boxesOverlapOpen, [&](int i, int j) {
-    ++s.tests;
-    if (listOverlap(*s.points, *s.tris, s.list, i, *s.tris, s.list, j)) pairs.emplace_back(i, j);
-  });
-  std::sort(pairs.begin(), pairs.end());
 }
 
 int64_t TriangleQuery::exactTests() const { return impl_->tests; }

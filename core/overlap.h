@@ -123,16 +123,12 @@ class TriangleQuery {
   int sign(int i) const;
   /// Appends the indexed non-degenerate triangles whose closed boxes meet the closed box [lo, hi].
   void candidates(const Vec2& lo, const Vec2& hi, std::vector<int>& out) const;
-  /// Exact positive-area overlap of triangle t (orientation tSign != 0) and
-  /// indexed triangle j, with the index-sharing shortcuts (shared edge or vertex).
-  bool overlaps(const Face& t, int tSign, int j) const;
   /// An indexed triangle other than `exclude` that overlaps triangle t
-  /// (orientation tSign != 0) with positive area, or -1. Stops at the first
-  /// one found: for "does t overlap anything", far cheaper than candidates()
-  /// plus overlaps() where many boxes pile up (folds seen edge-on).
+  /// (orientation tSign != 0) with positive area, or -1; exact, with the
+  /// index-sharing shortcuts (shared edge or vertex). Stops at the first one
+  /// found: for "does t overlap anything", far cheaper than testing every
+  /// candidate where many boxes pile up (folds seen edge-on).
   int firstOverlap(const Face& t, int tSign, int exclude = -1) const;
-  /// All overlapping pairs (i, j), i < j, among the indexed triangles, into `pairs` (cleared, sorted).
-  void pairsWithin(std::vector<std::pair<int, int>>& pairs) const;
   /// Statistics: exact pair tests run since construction.
   int64_t exactTests() const;
 
