@@ -1,6 +1,8 @@
 #include <OpenMesh/Core/IO/IOManager.hh>
 #include <OpenMesh/Core/IO/importer/BaseImporter.hh>
 #include <algorithm>
+#include <charconv>
+#include <cmath>
 #include <cstdint>
 #include <cstring>
 #include <filesystem>
@@ -205,12 +207,43 @@ void restoreSkippedStlTriangles(const std::string& path, TriMesh& soup, std::vec
   soup.F = std::move(faces);
 }
 
+/// OpenMesh's ASCII PLY reader goes on with a failed stream after a value it
+/// cannot read ("nan", a word), and then hands over garbage (uninitialized
+/// counts and indices): every value after the header is checked first.
+void checkAsciiPlyValues(const std::string& path) {
+  const std::string bytes = readWholeFile(path);
+  const size_t headerEnd = bytes.find("end_header");
+  const size_t ascii = bytes.find("format ascii");
+  if (bytes.compare(0, 3, "ply") != 0 || headerEnd == std::string::npos || ascii > headerEnd) return;
+  size_t i = bytes.find('\n', headerEnd);
+  if (i == std::string::npos) return;
+  long line = 2 + static_cast<long>(std::count(bytes.begin(), bytes.begin() + static_cast<long>(i), '\n'));
+  for (++i; i < bytes.size();) {
+    const char c = bytes[i];
+    if (c == ' ' || c == '\t' || c == '\r' || c == '\n') {
+      line += c == '\n';
+      ++i;
+      continue;
+    }
+    size_t end = i;
+    while (end < bytes.size() && !std::isspace(static_cast<unsigned char>(bytes[end]))) ++end;
+    const char* first = bytes.data() + i + (c == '+' ? 1 : 0);
+    double value = 0;
+    const auto [ptr, ec] = std::from_chars(first, bytes.data() + end, value);
+    if (ec != std::errc() || ptr != bytes.data() + end || !std::isfinite(value))
+      throw InputError(path, "line " + std::to_string(line) + ": '" + bytes.substr(i, std::min<size_t>(end - i, 32)) +
+                                 "' is not a finite number");
+    i = end;
+  }
+}
+
 }  // namespace
 
 TriMesh readOpenMeshSoup(const std::string& path, std::vector<std::string>* warnings) {
   std::string format = std::filesystem::path(path).extension().string();
   format.erase(0, format.empty() ? 0 : 1);
   std::transform(format.begin(), format.end(), format.begin(), [](unsigned char c) { return std::toupper(c); });
+  if (format == "PLY") checkAsciiPlyValues(path);
   TriMesh soup;
   // A corrupt header can announce billions of elements; no file holds more elements than bytes.
   SoupImporter importer(soup, static_cast<size_t>(std::filesystem::file_size(path)) + 16, path);

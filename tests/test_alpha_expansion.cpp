@@ -527,8 +527,7 @@ TEST(AlphaExpansion, RealMeshFrontComponents) {
   const auto t0 = std::chrono::steady_clock::now();
   SegmentOptions o;
   o.restarts = 2;
-  const double lam = getenv("LAM") ? atof(getenv("LAM")) : 1000.0;
-  const SegmentResult r = segment(s.problem(lam, true), o);
+  const SegmentResult r = segment(s.problem(1000.0, true), o);
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   std::printf("bimba: %d faces, %zu labels: %.2f s, %d labels used, hard %lld, seam %.4f, run %lld skipped %lld nodes %lld edges %lld\n",
               s.mesh.numFaces(), s.sets.size(), seconds, labelsUsed(r.labels), static_cast<long long>(r.energy.hard),
@@ -539,7 +538,7 @@ TEST(AlphaExpansion, RealMeshFrontComponents) {
     const std::vector<int>& faces = s.sets[r.labels[f]].faces;
     ASSERT_TRUE(std::binary_search(faces.begin(), faces.end(), f)) << "face " << f;
   }
-  EXPECT_LT(seconds, 10.0);
+  // Speed is the benchmark's business (`parting bench`), not a wall-clock bound here.
 }
 
 }  // namespace

@@ -455,6 +455,19 @@ TEST_F(MeshIo, GarbageAndEmptyFilesAreRejected) {
   expectInputError([&] { loadMesh(file("huge.off")); }, {"huge.off", "more than the file can hold"});
 }
 
+TEST_F(MeshIo, PlyWithAnUnreadableValueSaysSo) {
+  // OpenMesh's ASCII reader would go on past "nan" with a failed stream.
+  const std::string header =
+      "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
+      "element face 1\nproperty list uchar int vertex_indices\nend_header\n";
+  writeBytes(file("nan.ply"), header + "0 0 0\nnan 1 0\n0 1 0\n3 0 1 2\n");
+  expectInputError([&] { loadMesh(file("nan.ply")); }, {"nan.ply", "line 11", "'nan' is not a finite number"});
+  writeBytes(file("word.ply"), header + "0 0 0\n1 0 0\n0 1 0\n3 0 x 2\n");
+  expectInputError([&] { loadMesh(file("word.ply")); }, {"word.ply", "line 13", "'x'"});
+  writeBytes(file("fine.ply"), header + "0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n");
+  EXPECT_EQ(loadMesh(file("fine.ply")).mesh.F.size(), 1u);
+}
+
 TEST_F(MeshIo, NanCoordinatesAreRejected) {
   writeBytes(file("nan.obj"), "v 0 0 0\nv 1 0 0\nv 0 nan 0\nf 1 2 3\n");
   expectInputError([&] { loadMesh(file("nan.obj")); }, {"1 vertex", "NaN", "vertex 2"});
