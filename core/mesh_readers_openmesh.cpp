@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <cstring>
 #include <filesystem>
+#include <fstream>
 #include <sstream>
 
 #include "core/errors.h"
@@ -211,10 +212,17 @@ void restoreSkippedStlTriangles(const std::string& path, TriMesh& soup, std::vec
 /// cannot read ("nan", a word), and then hands over garbage (uninitialized
 /// counts and indices): every value after the header is checked first.
 void checkAsciiPlyValues(const std::string& path) {
+  {  // the header alone says whether the file is ASCII; a binary file is not read twice
+    std::ifstream in(path, std::ios::binary);
+    std::string head(1 << 16, '\0');
+    in.read(head.data(), static_cast<std::streamsize>(head.size()));
+    head.resize(static_cast<size_t>(in.gcount()));
+    const size_t headerEnd = head.find("end_header");
+    if (head.compare(0, 3, "ply") != 0 || headerEnd == std::string::npos || head.find("format ascii") > headerEnd)
+      return;  // binary, or a header OpenMesh will reject
+  }
   const std::string bytes = readWholeFile(path);
   const size_t headerEnd = bytes.find("end_header");
-  const size_t ascii = bytes.find("format ascii");
-  if (bytes.compare(0, 3, "ply") != 0 || headerEnd == std::string::npos || ascii > headerEnd) return;
   size_t i = bytes.find('\n', headerEnd);
   if (i == std::string::npos) return;
   long line = 2 + static_cast<long>(std::count(bytes.begin(), bytes.begin() + static_cast<long>(i), '\n'));
