@@ -75,9 +75,9 @@ struct Scratch {
   std::vector<Face> tris;
   std::vector<Face> againstTris;   ///< the against faces, indexed by againstQuery
   std::vector<int> againstEntry;   ///< their entries in the set
-  std::vector<char> hitBack, isAgainst;
+  std::vector<char> isAgainst;     ///< per entry: back face or entered by the boundary
   std::vector<int> found;
-  std::vector<uint8_t> contact;   ///< per entry: SegmentQuery contact bits, kDegenerate
+  std::vector<uint8_t> contact;   ///< per entry: segmentTriangleContact bits, kDegenerate
   std::vector<int> region, queue;
   std::vector<std::pair<int, int>> pairs;
   OverlapScratch overlap;
