@@ -1088,7 +1088,7 @@ Energy evaluateEnergy(const SegmentationProblem& problem, const std::vector<int>
 }
 
 SegmentResult segment(const SegmentationProblem& problem, const SegmentOptions& options, const Progress& progress) {
-  return segment(AlphaExpansionSolver::prepare(problem), options, progress);
+  return segment(AlphaExpansionSolver::prepare(problem, progress), options, progress);
 }
 
 SegmentResult segment(const std::shared_ptr<const AlphaExpansionSolver::Model>& model, const SegmentOptions& options,

@@ -459,7 +459,9 @@ bool resegment(const PreparedMesh& mesh, const UserConstraints& constraints, con
   {
     const StageTimer timer(&r.times, stage);
     const SegmentationProblem problem = makeProblem(mesh, sets, constraints, options);
-    AlphaExpansionSolver solver(problem);
+    // One model (adjacency, blocks, dominated labels) for the continued and the fresh search.
+    const auto model = AlphaExpansionSolver::prepare(problem, progress);
+    AlphaExpansionSolver solver(model);
     solver.setLabeling(relabelRemoved(mesh.topology, sets, r.segmentation.labels), options.seed + round);
     // Worth continuing only while cheaper than the fresh search below: when
     // the relabelled faces leave many hard terms the continued search may
@@ -478,7 +480,7 @@ bool resegment(const PreparedMesh& mesh, const UserConstraints& constraints, con
       sopt.restarts = options.restarts;
       sopt.seed = options.seed + round + 1;
       sopt.threads = options.threads;
-      next = segment(problem, sopt, progress);
+      next = segment(model, sopt, progress);
     }
   }
   if (next.energy.hard > 0) return false;  // keep the emitted-able result we have
