@@ -14,6 +14,7 @@
 
 #include <cmath>
 #include <fstream>
+#include <memory>
 
 using namespace parting;
 
@@ -352,4 +353,30 @@ TEST(Mold, RejectsAbsurdParameters) {
   o.ventRadius = -0.1;
   EXPECT_THROW(validateMoldOptions(o), InputError);
   EXPECT_NO_THROW(validateMoldOptions(MoldOptions{}));
+}
+
+TEST(Mold, TheSameInputGivesTheSameSolidsWhateverTheHeapLooksLike) {
+  // CGAL's corefinement orders the vertices it creates by the heap addresses
+  // of its boxes. Blocks of memory held during each run move those
+  // addresses; the written pieces must not change with them.
+  const TriMesh floor = gridPatch(Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(0, 1, 0), 8);
+  const TriMesh wall = gridPatch(Vec3(0, 0, 0), Vec3(0, 1, 0), Vec3(-1, 0, 1), 8);
+  MoldOptions o;
+  o.wall = 0.25;
+  const std::vector<Vec3> pulls = {Vec3::UnitZ(), Vec3(1, 0, 1).normalized()};
+  std::vector<TriMesh> first;
+  for (int run = 0; run < 4; ++run) {
+    std::vector<std::unique_ptr<char[]>> held;
+    for (int k = 0; k < 97 * run; ++k) held.emplace_back(new char[16 + 40 * (k % 7)]);
+    const MoldResult r = moldParts({floor, wall}, pulls, resolveMoldOptions(o, 1.0));
+    ASSERT_EQ(r.pieces.size(), 2u);
+    if (run == 0) {
+      for (const MoldPiece& p : r.pieces) first.push_back(p.solid);
+      continue;
+    }
+    for (size_t i = 0; i < first.size(); ++i) {
+      EXPECT_EQ(r.pieces[i].solid.V, first[i].V) << "run " << run << ", piece " << i;
+      EXPECT_EQ(r.pieces[i].solid.F, first[i].F) << "run " << run << ", piece " << i;
+    }
+  }
 }
