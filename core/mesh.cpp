@@ -3,6 +3,8 @@
 #include <Eigen/Geometry>
 
 #include <algorithm>
+#include <numeric>
+#include <tuple>
 
 namespace parting {
 
@@ -97,5 +99,27 @@ std::vector<Vec3> sampleSurface(const TriMesh& mesh, int count, std::vector<int>
   return out;
 }
 
+TriMesh canonicalOrder(const TriMesh& m) {
+  std::vector<int> order(m.V.size());
+  std::iota(order.begin(), order.end(), 0);
+  const auto lexicographic = [&](int a, int b) {
+    const Vec3 &p = m.V[a], &q = m.V[b];
+    return std::tie(p.x(), p.y(), p.z()) < std::tie(q.x(), q.y(), q.z());
+  };
+  std::stable_sort(order.begin(), order.end(), lexicographic);
+  TriMesh out;
+  out.V.reserve(m.V.size());
+  std::vector<int> newIndex(m.V.size());
+  for (size_t k = 0; k < order.size(); ++k) newIndex[order[k]] = static_cast<int>(k), out.V.push_back(m.V[order[k]]);
+  out.F.reserve(m.F.size());
+  for (const Face& t : m.F) {
+    Face f = {newIndex[t[0]], newIndex[t[1]], newIndex[t[2]]};
+    // Start at the smallest index; a rotation keeps the orientation.
+    std::rotate(f.begin(), std::min_element(f.begin(), f.end()), f.end());
+    out.F.push_back(f);
+  }
+  std::sort(out.F.begin(), out.F.end());
+  return out;
+}
 
 }  // namespace parting

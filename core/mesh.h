@@ -42,6 +42,12 @@ double boundingBoxDiagonal(const TriMesh& mesh);
 /// Signed enclosed volume (positive for a closed mesh with outward normals).
 double signedVolume(const TriMesh& mesh);
 
+/// The same mesh with its vertices sorted by position (lexicographically) and
+/// its faces by their vertices, each face starting at its smallest index. An
+/// order that depends on the geometry alone: for outputs of CGAL's
+/// corefinement and clipping, whose vertex order follows heap addresses.
+TriMesh canonicalOrder(const TriMesh& mesh);
+
 /// Uniform scale + translation that maps the mesh into the unit cube (Sec 8.1:
 /// gamma is an area in unit-cube units). `toUnit(p) = (p - offset) * scale`.
 struct UnitTransform {

@@ -12,10 +12,8 @@
 #include <CGAL/Surface_mesh_simplification/Policies/Edge_collapse/Midpoint_placement.h>
 #include <CGAL/Surface_mesh_simplification/edge_collapse.h>
 
-#include <algorithm>
 #include <cmath>
 #include <map>
-#include <numeric>
 
 namespace parting {
 namespace {
@@ -23,34 +21,6 @@ namespace {
 using Kernel = CGAL::Exact_predicates_exact_constructions_kernel;
 using SurfaceMesh = CGAL::Surface_mesh<Kernel::Point_3>;
 namespace PMP = CGAL::Polygon_mesh_processing;
-
-// The same mesh with its vertices sorted by position and its faces by their
-// vertices. CGAL's corefinement creates the vertices of the cut in an order
-// that follows the heap addresses of its boxes, so two runs on the same input
-// could write the same solid with its vertices swapped; this order depends
-// on the geometry alone, and so does every step after it.
-TriMesh canonicalOrder(const TriMesh& m) {
-  std::vector<int> order(m.V.size());
-  std::iota(order.begin(), order.end(), 0);
-  const auto lexicographic = [&](int a, int b) {
-    const Vec3 &p = m.V[a], &q = m.V[b];
-    return std::tie(p.x(), p.y(), p.z()) < std::tie(q.x(), q.y(), q.z());
-  };
-  std::stable_sort(order.begin(), order.end(), lexicographic);
-  TriMesh out;
-  out.V.reserve(m.V.size());
-  std::vector<int> newIndex(m.V.size());
-  for (size_t k = 0; k < order.size(); ++k) newIndex[order[k]] = static_cast<int>(k), out.V.push_back(m.V[order[k]]);
-  out.F.reserve(m.F.size());
-  for (const Face& t : m.F) {
-    Face f = {newIndex[t[0]], newIndex[t[1]], newIndex[t[2]]};
-    // Start at the smallest index; a rotation keeps the orientation.
-    std::rotate(f.begin(), std::min_element(f.begin(), f.end()), f.end());
-    out.F.push_back(f);
-  }
-  std::sort(out.F.begin(), out.F.end());
-  return out;
-}
 
 template <class Operation>
 std::optional<TriMesh> corefine(const TriMesh& a, const TriMesh& b, const Operation& operation, const char* what,
@@ -65,6 +35,9 @@ std::optional<TriMesh> corefine(const TriMesh& a, const TriMesh& b, const Operat
     *problem = std::string("CGAL corefinement failed: ") + e.what();
     return std::nullopt;
   }
+  // CGAL creates the cut's vertices in an order that follows the heap
+  // addresses of its boxes: two runs could write the same solid with its
+  // vertices swapped.
   return canonicalOrder(fromSurfaceMesh(out));
 }
 

@@ -779,7 +779,8 @@ std::optional<TriMesh> clippedPart(const TriMesh& whole, const TriMesh& part, co
       if (!clipBy(m, planes[l].first, planes[l].second)) return *why = "CGAL could not clip by a seam plane", std::nullopt;
     size_t next = 0;
     for (;;) {
-      TriMesh piece = componentNear(fromSurfaceMesh(m), own.inside);  // the part's deepest face picks it
+      // canonicalOrder: CGAL's vertex order follows heap addresses.
+      TriMesh piece = canonicalOrder(componentNear(fromSurfaceMesh(m), own.inside));  // the part's deepest face picks it
       const double area = meshArea(piece);
       if (area < 0.5 * expected) break;
       if (area <= 1.5 * expected) return piece;

@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include <tuple>
+
 using namespace parting;
 
 TEST(MeshTopology, ClosedSphereHasNoBoundaryAndEulerCharacteristicTwo) {
@@ -45,4 +47,23 @@ TEST(MeshTopology, ComponentsOfASubset) {
   int count = 0;
   faceComponents(topo, upper, &count);
   EXPECT_EQ(count, 1);
+}
+
+TEST(CanonicalOrder, DependsOnTheGeometryAloneAndKeepsTheOrientation) {
+  const TriMesh sphere = test::makeSphere(8, 12);
+  // The same surface with its vertices reversed, its faces reversed and each
+  // face rotated by one.
+  TriMesh shuffled;
+  const int n = sphere.numVertices();
+  for (int v = n - 1; v >= 0; --v) shuffled.V.push_back(sphere.V[v]);
+  for (int f = sphere.numFaces() - 1; f >= 0; --f) {
+    const Face& t = sphere.F[f];
+    shuffled.F.push_back({n - 1 - t[1], n - 1 - t[2], n - 1 - t[0]});
+  }
+  const TriMesh a = canonicalOrder(sphere), b = canonicalOrder(shuffled);
+  EXPECT_EQ(a.V, b.V);
+  EXPECT_EQ(a.F, b.F);
+  EXPECT_NEAR(signedVolume(a), signedVolume(sphere), 1e-12);
+  for (size_t v = 1; v < a.V.size(); ++v)
+    EXPECT_TRUE(std::tie(a.V[v - 1].x(), a.V[v - 1].y(), a.V[v - 1].z()) <= std::tie(a.V[v].x(), a.V[v].y(), a.V[v].z()));
 }
