@@ -100,7 +100,8 @@ struct Sweep {
 };
 
 std::vector<Sweep> makeSweeps(const std::vector<TriMesh>& surfaces, const std::vector<MoldPiece>& pieces,
-                              const Vec3& lo, const Vec3& hi, double wall, double margin) {
+                              const std::vector<char>& validBlock, const Vec3& lo, const Vec3& hi, double wall,
+                              double margin) {
   std::vector<Sweep> sweeps(surfaces.size());
   const Vec3 corner[2] = {lo, hi};
   for (size_t i = 0; i < surfaces.size(); ++i) {
@@ -109,7 +110,7 @@ std::vector<Sweep> makeSweeps(const std::vector<TriMesh>& surfaces, const std::v
     for (int k = 0; k < 8; ++k)
       top = std::max(top, f.toFrame(Vec3(corner[k & 1].x(), corner[(k >> 1) & 1].y(), corner[k >> 2].z())).z());
     Sweep& s = sweeps[i];
-    if (!pieces[i].carveProblem.empty()) {
+    if (!validBlock[i]) {
       s.problem = "its block is not a valid solid";
       continue;
     }
@@ -424,6 +425,10 @@ MoldResult moldParts(const std::vector<TriMesh>& parts, const std::vector<Vec3>&
   // smooth seam at a grazing angle) is redone with a larger margin; the
   // margin a piece got is its clearance.
   const std::vector<int> order = carvingOrder(parts, directions, blocks, settings, progress);
+  // Read before carving sets the pieces' carve problems: a piece whose sweep
+  // was skipped still has a valid block, and its own sweep is still usable.
+  std::vector<char> validBlock(count);
+  for (int i = 0; i < count; ++i) validBlock[i] = r.pieces[i].carveProblem.empty();
   const double diagonal = (hi - lo).norm();
   const double margins[] = {kSweepLift * diagonal, 4 * kSweepLift * diagonal, 16 * kSweepLift * diagonal};
   std::vector<std::vector<Sweep>> sweeps(std::size(margins));
@@ -432,17 +437,20 @@ MoldResult moldParts(const std::vector<TriMesh>& parts, const std::vector<Vec3>&
     MoldPiece& piece = r.pieces[j];
     piece.carveRank = rank;
     const std::vector<int> earlier(order.begin(), order.begin() + rank);
+    const std::string blockProblem = piece.carveProblem;
     for (size_t attempt = 0; attempt < std::size(margins); ++attempt) {
       if (sweeps[attempt].empty())
-        sweeps[attempt] = makeSweeps(surfaces, r.pieces, lo, hi, settings.wall, margins[attempt]);
-      std::string problem = piece.carveProblem;
+        sweeps[attempt] = makeSweeps(surfaces, r.pieces, validBlock, lo, hi, settings.wall, margins[attempt]);
+      // A sweep that could not be used is reported but does not stop the
+      // retry: the larger margin may give a valid solid all the same.
+      std::string problem = blockProblem;
       const TriMesh solid = roundedToFloat(
           problem.empty() ? carve(blocks[j], earlier, sweeps[attempt], diagonal, progress, &problem) : blocks[j]);
       piece.solidCheck = checkSolid(solid);
       piece.solid = solid;
       piece.clearance = margins[attempt];
-      if (!problem.empty()) piece.carveProblem = problem;
-      if (piece.solidCheck.ok() || !piece.carveProblem.empty() || earlier.empty()) break;
+      piece.carveProblem = problem;
+      if (piece.solidCheck.ok() || !blockProblem.empty() || earlier.empty()) break;
     }
     piece.cavityCoverage = cavityCoverage(parts[j], piece.solid, kCoverageTolerance * diagonal);
     progress.report("mold: pieces", 0.1 + 0.9 * (rank + 1) / count);
