@@ -51,6 +51,9 @@ void addPipelineOptions(CLI::App* cmd, PipelineOptions& o, std::string& buildVol
                   "a part farther than this from its input (fraction of the bbox diagonal) is repaired")
       ->capture_default_str();
   cmd->add_option("--repair-rounds", o.repairRounds, "rounds of that repair, 0 = none")->capture_default_str();
+  cmd->add_option("--runners-up", o.runnersUp,
+                  "before repairing, try this many next-best restarts for one that needs no repair, 0 = none")
+      ->capture_default_str();
   cmd->add_flag("--no-refine", [&o](int64_t) { o.refineDirections = false; }, "no adaptive direction refinement");
 }
 

@@ -1091,8 +1091,8 @@ SegmentResult segment(const SegmentationProblem& problem, const SegmentOptions& 
   return segment(AlphaExpansionSolver::prepare(problem, progress), options, progress);
 }
 
-SegmentResult segment(const std::shared_ptr<const AlphaExpansionSolver::Model>& model, const SegmentOptions& options,
-                      const Progress& progress) {
+std::vector<SegmentResult> segmentRestarts(const std::shared_ptr<const AlphaExpansionSolver::Model>& model,
+                                           const SegmentOptions& options, const Progress& progress) {
   const int restarts = std::max(1, options.restarts);
   const int hw = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   const int threads = std::min(restarts, options.threads > 0 ? options.threads : hw);
@@ -1122,22 +1122,33 @@ SegmentResult segment(const std::shared_ptr<const AlphaExpansionSolver::Model>& 
   for (std::thread& t : pool) t.join();
   for (const std::exception_ptr& e : errors)
     if (e) std::rethrow_exception(e);
-  int best = 0;
-  for (int r = 1; r < restarts; ++r)
-    if (results[r].energy < results[best].energy) best = r;  // ties keep the lower index
-  if (!options.removeLabels) return results[best];
-  // Label removal on the winner only: it costs a few expansions per label in
+  // Stable on equal energies: ties keep the lower restart index.
+  std::stable_sort(results.begin(), results.end(),
+                   [](const SegmentResult& a, const SegmentResult& b) { return a.energy < b.energy; });
+  return results;
+}
+
+SegmentResult finishRestart(const std::shared_ptr<const AlphaExpansionSolver::Model>& model,
+                            const SegmentResult& restart, const SegmentOptions& options, const Progress& progress) {
+  if (!options.removeLabels) return restart;
+  // Label removal on one restart only: it costs a few expansions per label in
   // use, and a restart that loses by a label would rarely win by removing one.
   AlphaExpansionSolver solver(model, options.expansion);
-  solver.setLabeling(results[best].labels, splitmix64(options.seed + splitmix64(static_cast<uint64_t>(best) + 1)));
+  const uint64_t r = static_cast<uint64_t>(restart.bestRestart);
+  solver.setLabeling(restart.labels, splitmix64(options.seed + splitmix64(r + 1)));
   solver.run(progress);
-  // At most as many expansions again as the winning search ran: removal
+  // At most as many expansions again as the restart's search ran: removal
   // trials next to hard terms cut whole large sets (scorpion: 85 s unbounded).
-  solver.removeLabels(progress, std::max<int64_t>(256, results[best].stats.expansionsRun));
-  ExpansionStats stats = results[best].stats;
+  solver.removeLabels(progress, std::max<int64_t>(256, restart.stats.expansionsRun));
+  ExpansionStats stats = restart.stats;
   stats.labelRemovalsTried = solver.stats().labelRemovalsTried;
   stats.labelRemovals = solver.stats().labelRemovals;
-  return {solver.labels(), solver.energy(), best, stats};
+  return {solver.labels(), solver.energy(), restart.bestRestart, stats};
+}
+
+SegmentResult segment(const std::shared_ptr<const AlphaExpansionSolver::Model>& model, const SegmentOptions& options,
+                      const Progress& progress) {
+  return finishRestart(model, segmentRestarts(model, options, progress).front(), options, progress);
 }
 
 }  // namespace parting

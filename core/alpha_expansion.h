@@ -216,12 +216,24 @@ struct SegmentResult {
 };
 
 /// Runs `restarts` solvers (in parallel) and keeps the best by (energy, restart
-/// index), so the result does not depend on scheduling.
+/// index), so the result does not depend on scheduling; then label removal on
+/// it (SegmentOptions::removeLabels). segmentRestarts + finishRestart.
 SegmentResult segment(const SegmentationProblem& problem, const SegmentOptions& options = {},
                       const Progress& progress = {});
 /// The same on a prepared model (its constraints, lambda and shell), e.g. to
 /// share one preparation between several calls.
 SegmentResult segment(const std::shared_ptr<const AlphaExpansionSolver::Model>& model,
                       const SegmentOptions& options = {}, const Progress& progress = {});
+
+/// Every restart's result before label removal, best first by (energy,
+/// restart index): for callers that judge the runners-up too (the pipeline
+/// prefers one whose parts need no repair, core/pipeline.h).
+std::vector<SegmentResult> segmentRestarts(const std::shared_ptr<const AlphaExpansionSolver::Model>& model,
+                                           const SegmentOptions& options = {}, const Progress& progress = {});
+/// One restart's result from segmentRestarts with label removal applied when
+/// `options.removeLabels` (the same seed stream as its restart).
+SegmentResult finishRestart(const std::shared_ptr<const AlphaExpansionSolver::Model>& model,
+                            const SegmentResult& restart, const SegmentOptions& options = {},
+                            const Progress& progress = {});
 
 }  // namespace parting

@@ -127,6 +127,7 @@ json totalsJson(const PreparedMesh& mesh, const PipelineResult& r, double hausdo
           {"energy", r.segmentation.energy.finite()},
           {"energy_without_label_costs", r.segmentation.energy.seam},
           {"best_restart", r.segmentation.bestRestart},
+          {"runner_up", r.runnerUp},
           {"arap_residual", d.arapResidual},
           {"faces_violating_c1_before_deformation", d.violatingBefore},
           {"faces_violating_c1_after_deformation", d.violatingAfterArap},

@@ -195,6 +195,7 @@ void validatePipelineOptions(const PipelineOptions& o) {
   require(std::isfinite(o.maxPartDeviation) && o.maxPartDeviation > 0.0,
           "--max-deviation must be a positive fraction of the bounding-box diagonal");
   require(o.repairRounds >= 0 && o.repairRounds <= 100, "--repair-rounds must be in [0, 100]");
+  require(o.runnersUp >= 0 && o.runnersUp <= 1000, "--runners-up must be in [0, 1000]");
   if (o.buildVolume)
     for (int i = 0; i < 3; ++i)
       require(std::isfinite((*o.buildVolume)[i]) && (*o.buildVolume)[i] > 0.0,
@@ -532,6 +533,39 @@ void repairFailingParts(const PreparedMesh& mesh, const UserConstraints& constra
   }
 }
 
+// Sec 5.2 keeps the restart of lowest energy. When its parts need the repair
+// (a fold the deformation cannot remove, or a part too far from its input),
+// the next restarts by energy (distinct labelings, at most options.runnersUp) are
+// deformed too, and the first whose parts all come out as height fields near
+// their input is taken instead: the repair gives the failing part's faces to
+// other labels, which usually costs more parts than the runner-up's higher
+// energy (bimba, 20 restarts: the best needed repair and ended with 18 parts;
+// one restart alone needed none and gave 8).
+void preferRunnerUp(const PreparedMesh& mesh, const UserConstraints& constraints, const PipelineOptions& options,
+                    const std::shared_ptr<const AlphaExpansionSolver::Model>& model,
+                    const std::vector<SegmentResult>& restarts, const SegmentOptions& sopt, const Progress& progress,
+                    PipelineResult& r) {
+  if (options.repairRounds == 0 || partsToRepair(r.deformed, options.maxPartDeviation).empty()) return;
+  int tried = 0;
+  for (size_t k = 1; k < restarts.size() && tried < options.runnersUp; ++k) {
+    if (restarts[k].energy.hard > 0) return;  // sorted by energy: the rest have hard terms too
+    const auto same = [&](const SegmentResult& earlier) { return earlier.labels == restarts[k].labels; };
+    if (std::any_of(restarts.begin(), restarts.begin() + k, same)) continue;
+    ++tried;
+    SegmentResult finished;
+    {
+      const StageTimer timer(&r.times, "segmentation (runners-up)");
+      finished = finishRestart(model, restarts[k], sopt, progress);
+    }
+    DeformedResult deformed = deformAndRemesh(mesh, r.sets, finished.labels, constraints, options, progress, &r.times);
+    if (!partsToRepair(deformed, options.maxPartDeviation).empty()) continue;
+    r.segmentation = std::move(finished);
+    r.deformed = std::move(deformed);
+    r.runnerUp = true;
+    return;
+  }
+}
+
 }  // namespace
 
 PipelineResult runPipeline(const PreparedMesh& mesh, const UserConstraints& constraints,
@@ -555,13 +589,17 @@ PipelineResult runPipeline(const PreparedMesh& mesh, const UserConstraints& cons
       throw InfeasibleError(message, faces);
     }
   }
+  SegmentOptions sopt;
+  sopt.restarts = options.restarts;
+  sopt.seed = options.seed;
+  sopt.threads = options.threads;
+  std::shared_ptr<const AlphaExpansionSolver::Model> model;
+  std::vector<SegmentResult> restarts;
   {
     const StageTimer timer(&r.times, "segmentation");
-    SegmentOptions sopt;
-    sopt.restarts = options.restarts;
-    sopt.seed = options.seed;
-    sopt.threads = options.threads;
-    r.segmentation = segment(makeProblem(mesh, r.sets, constraints, options), sopt, progress);
+    model = AlphaExpansionSolver::prepare(makeProblem(mesh, r.sets, constraints, options), progress);
+    restarts = segmentRestarts(model, sopt, progress);
+    r.segmentation = finishRestart(model, restarts.front(), sopt, progress);
   }
   if (r.segmentation.energy.hard > 0) {
     // Notes: a labeling with a hard term left is never emitted.
@@ -587,6 +625,7 @@ PipelineResult runPipeline(const PreparedMesh& mesh, const UserConstraints& cons
                           faces);
   }
   r.deformed = deformAndRemesh(mesh, r.sets, r.segmentation.labels, constraints, options, progress, &r.times);
+  preferRunnerUp(mesh, constraints, options, model, restarts, sopt, progress, r);
   repairFailingParts(mesh, constraints, options, progress, r);
   return r;
 }

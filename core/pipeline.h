@@ -53,6 +53,8 @@ struct PipelineOptions {
                                   ///< remeshing could not fix, gives up its flipped faces and the
                                   ///< segmentation continues (see repairRounds)
   int repairRounds = 3;         ///< at most this many such rounds; 0 = emit the first result as it is
+  int runnersUp = 3;            ///< before repairing, deform up to this many next restarts by energy and take
+                                ///< the first whose parts need no repair; 0 = always the lowest energy (Sec 5.2)
 };
 
 /// The input in the unit cube (Sec 8.1) with everything later stages share.
@@ -138,6 +140,8 @@ struct PipelineResult {
   SegmentResult segmentation;
   DeformedResult deformed;
   StageTimes times;
+  bool runnerUp = false;            ///< the lowest-energy restart needed repair and a runner-up that did not was
+                                    ///< taken instead (segmentation.bestRestart says which)
   int repairRounds = 0;             ///< rounds that took flipped faces out of failing parts' sets
   int64_t repairedEntries = 0;      ///< set entries taken out by them
   int removableRounds = 0;          ///< --require-removable: rounds that barred directions (requireRemovableMold),

@@ -192,6 +192,7 @@ TEST(Pipeline, PartsFarFromTheirInputGiveUpTheirFlippedFaces) {
   const PreparedMesh prepared = prepareMesh(asLoaded(test::makeDefaultModelForTests()));
   PipelineOptions o = fastOptions();
   o.repairRounds = 0;
+  o.runnersUp = 0;  // the repair itself, not the choice among restarts before it
   const PipelineResult plain = runPipeline(prepared, {}, o);
   ASSERT_EQ(plain.repairRounds, 0);
   ASSERT_EQ(plain.deformed.partDeviation.size(), plain.deformed.parts.size());
@@ -215,6 +216,42 @@ TEST(Pipeline, PartsFarFromTheirInputGiveUpTheirFlippedFaces) {
   std::printf("worst part %.4f of the diagonal, C1 violations %d; bound %.4f: %d violations, %zu parts (was %zu)\n",
               worst, plain.deformed.violatingBefore, o.maxPartDeviation, repaired.deformed.violatingBefore,
               repaired.deformed.parts.size(), plain.deformed.parts.size());
+}
+
+TEST(Pipeline, ARunnerUpThatNeedsNoRepairIsTakenBeforeRepairing) {
+  // preferRunnerUp: when the lowest-energy restart has a part farther from its
+  // input than the bound, a restart of higher energy whose parts all stay
+  // within it is emitted instead, unrepaired. The bound is set just below the
+  // best restart's worst part, so that restart needs the repair.
+  const PreparedMesh prepared = prepareMesh(asLoaded(test::makeDefaultModelForTests()));
+  PipelineOptions o = fastOptions();
+  o.restarts = 8;
+  o.repairRounds = 0;
+  const PipelineResult best = runPipeline(prepared, {}, o);
+  ASSERT_FALSE(best.runnerUp);  // no repair asked for: the lowest energy, as Sec 5.2 has it
+  const double worst = *std::max_element(best.deformed.partDeviation.begin(), best.deformed.partDeviation.end());
+  ASSERT_GT(worst, 0.0);
+
+  o.repairRounds = 1;
+  o.maxPartDeviation = 0.99 * worst;
+  o.runnersUp = 7;
+  const PipelineResult r = runPipeline(prepared, {}, o);
+  ASSERT_TRUE(r.runnerUp) << "no other restart of 8 stays within " << o.maxPartDeviation;
+  EXPECT_NE(r.segmentation.bestRestart, best.segmentation.bestRestart);
+  EXPECT_EQ(r.repairRounds, 0);
+  EXPECT_EQ(r.segmentation.energy.hard, 0);
+  for (const double d : r.deformed.partDeviation) EXPECT_LE(d, o.maxPartDeviation);
+  expectHeightFields(r, false);
+  // The same sets as the best restart's: the runner-up is a labeling of the same problem.
+  ASSERT_EQ(r.sets.size(), best.sets.size());
+  // Without runners-up the same bound repairs the best restart instead.
+  o.runnersUp = 0;
+  const PipelineResult repaired = runPipeline(prepared, {}, o);
+  EXPECT_FALSE(repaired.runnerUp);
+  EXPECT_EQ(repaired.repairRounds, 1);
+  std::printf("best restart %d: worst part %.4f; runner-up restart %d: %zu parts, energy %.1f; repaired: %zu parts\n",
+              best.segmentation.bestRestart, worst, r.segmentation.bestRestart, r.deformed.parts.size(),
+              r.segmentation.energy.finite(), repaired.deformed.parts.size());
 }
 
 TEST(Pipeline, ImpossiblePaintedRegionIsNamedBeforeTheSearch) {
