@@ -537,13 +537,14 @@ void repairFailingParts(const PreparedMesh& mesh, const UserConstraints& constra
 // (a fold the deformation cannot remove, or a part too far from its input),
 // the next restarts by energy (distinct labelings, at most options.runnersUp) are
 // deformed too, and the first whose parts all come out as height fields near
-// their input is taken instead: the repair gives the failing part's faces to
-// other labels, which usually costs more parts than the runner-up's higher
-// energy (bimba, 20 restarts: the best needed repair and ended with 18 parts;
-// one restart alone needed none and gave 8).
+// their input is taken instead. The repair gives the failing part's faces to
+// other labels, which can cost many parts and much time (bimba, 20 restarts:
+// 18 parts after a repair round, 7 from a runner-up), though not always (the
+// built-in model with a tight bound: 6 repaired, 8 from the runner-up).
+// Takes the model and the restarts by value: they are freed before the repair.
 void preferRunnerUp(const PreparedMesh& mesh, const UserConstraints& constraints, const PipelineOptions& options,
-                    const std::shared_ptr<const AlphaExpansionSolver::Model>& model,
-                    const std::vector<SegmentResult>& restarts, const SegmentOptions& sopt, const Progress& progress,
+                    const std::shared_ptr<const AlphaExpansionSolver::Model> model,
+                    const std::vector<SegmentResult> restarts, const SegmentOptions& sopt, const Progress& progress,
                     PipelineResult& r) {
   if (options.repairRounds == 0 || partsToRepair(r.deformed, options.maxPartDeviation).empty()) return;
   int tried = 0;
@@ -603,7 +604,7 @@ PipelineResult runPipeline(const PreparedMesh& mesh, const UserConstraints& cons
   }
   if (r.segmentation.energy.hard > 0) {
     // Notes: a labeling with a hard term left is never emitted.
-    AlphaExpansionSolver probe(makeProblem(mesh, r.sets, constraints, options));
+    AlphaExpansionSolver probe(model);
     probe.setLabeling(r.segmentation.labels, options.seed);
     const std::vector<int> faces = probe.violatingFaces();
     const std::string count = std::to_string(r.segmentation.energy.hard);
@@ -625,7 +626,7 @@ PipelineResult runPipeline(const PreparedMesh& mesh, const UserConstraints& cons
                           faces);
   }
   r.deformed = deformAndRemesh(mesh, r.sets, r.segmentation.labels, constraints, options, progress, &r.times);
-  preferRunnerUp(mesh, constraints, options, model, restarts, sopt, progress, r);
+  preferRunnerUp(mesh, constraints, options, std::move(model), std::move(restarts), sopt, progress, r);
   repairFailingParts(mesh, constraints, options, progress, r);
   return r;
 }
