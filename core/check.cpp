@@ -860,6 +860,7 @@ CheckReport checkOutputDirectory(const std::string& inputPath, const std::string
                                                        skippedItem("support", "part file unreadable")};
       report.parts[i].items.insert(report.parts[i].items.end(), items.begin(), items.end());
     });
+    report.global.push_back(checkPrintPlate(*result, outDir));
   }
   // --process mold (core/mold_check.h): each piece a solid; the removal verdict re-derived from the files.
   if (result && result->value("process", std::string()) == "mold") {

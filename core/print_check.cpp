@@ -1,7 +1,11 @@
 #include "core/print_check.h"
 
 #include "core/mesh_io.h"
+#include "core/print_plate.h"
 #include "core/solid_check.h"
+#include "core/three_mf.h"
+
+#include <tbb/parallel_for.h>
 
 #include <cmath>
 #include <filesystem>
@@ -86,6 +90,88 @@ std::vector<CheckItem> checkPrintPiece(const nlohmann::json& entry, const PrintS
            items;
   items.push_back({"support", true, s.supportFree() ? "support-free, as result.json states" : measured + ", as result.json states"});
   return items;
+}
+
+namespace {
+
+/// Where a 3MF object differs from print_NN.stl; empty when they hold the
+/// same triangles with bitwise the same corners (both store floats).
+std::string compareCorners(const TriMesh& object, const TriMesh& stl) {
+  if (object.numFaces() != stl.numFaces())
+    return std::to_string(object.numFaces()) + " triangles, the STL has " + std::to_string(stl.numFaces());
+  for (int f = 0; f < stl.numFaces(); ++f)
+    for (int k = 0; k < 3; ++k) {
+      const Vec3& a = object.V[object.F[f][k]];
+      const Vec3& b = stl.V[stl.F[f][k]];
+      if (a != b)
+        return "triangle " + std::to_string(f) + " corner " + std::to_string(k) + " lies " + fmt((a - b).norm()) +
+               " from the STL's";
+    }
+  return {};
+}
+
+}  // namespace
+
+CheckItem checkPrintPlate(const nlohmann::json& result, const std::string& dir) {
+  const nlohmann::json plate = result.value("print", nlohmann::json::object()).value("plate", nlohmann::json());
+  if (!plate.is_object() || !plate.value("file", nlohmann::json()).is_string())
+    return failed("plate", 1, "result.json: print has no \"plate\" with a \"file\"");
+  const std::string path = (fs::path(dir) / plate.value("file", "")).string();
+  ThreeMfModel model;
+  try {
+    model = readThreeMf(path);
+  } catch (const std::exception& e) {
+    return failed("plate", 1, e.what());
+  }
+  const nlohmann::json& parts = result["parts"];
+  if (model.unit != kPlateUnit || plate.value("unit", "") != model.unit)
+    return failed("plate", 1, path + ": unit \"" + model.unit + "\", result.json says \"" +
+                                  plate.value("unit", "") + "\"");
+  if (model.items.size() != parts.size())
+    return failed("plate", 1, path + ": " + std::to_string(model.items.size()) + " build items for " +
+                                  std::to_string(parts.size()) + " parts");
+  const int n = static_cast<int>(parts.size());
+  std::vector<std::string> problems(n);
+  std::vector<std::array<Vec3, 2>> boxes(n);
+  tbb::parallel_for(0, n, [&](int i) {
+    const ThreeMfItem& item = model.items[i];
+    std::string& problem = problems[i];
+    if (item.name != plateObjectName(i)) {
+      problem = "build item " + std::to_string(i) + " is named \"" + item.name + "\", not \"" + plateObjectName(i) + "\"";
+      return;
+    }
+    TriMesh placed = item.mesh;
+    for (Vec3& v : placed.V) v += item.offset;
+    boxes[i] = boundingBox(placed);
+    try {
+      // The same triangles and floats as the STL, whose row "solid" checks it
+      // as a solid: the slicer gets that solid.
+      const std::string stlFile = parts[i].value("print", nlohmann::json::object()).value("solid", "");
+      const std::string differs = compareCorners(item.mesh, readTriangles((fs::path(dir) / stlFile).string()));
+      if (!differs.empty()) {
+        problem = item.name + " differs from " + stlFile + ": " + differs;
+        return;
+      }
+    } catch (const std::exception& e) {
+      problem = e.what();
+      return;
+    }
+    const double scale = std::max(1.0, (boxes[i][1] - boxes[i][0]).maxCoeff());
+    if (std::abs(boxes[i][0].z()) > 1e-6 * scale)
+      problem = item.name + " does not rest on the plate: its lowest point is at z = " + fmt(boxes[i][0].z());
+  });
+  for (int i = 0; i < n; ++i)
+    if (!problems[i].empty()) return failed("plate", 1, path + ": " + problems[i]);
+  // Footprints apart: few pieces, so all pairs.
+  for (int i = 0; i < n; ++i)
+    for (int j = i + 1; j < n; ++j) {
+      const bool apart = boxes[i][1].x() < boxes[j][0].x() || boxes[j][1].x() < boxes[i][0].x() ||
+                         boxes[i][1].y() < boxes[j][0].y() || boxes[j][1].y() < boxes[i][0].y();
+      if (!apart)
+        return failed("plate", 1, path + ": " + plateObjectName(i) + " and " + plateObjectName(j) +
+                                      " overlap on the plate");
+    }
+  return {"plate", true, std::to_string(n) + " pieces on one plate, apart, each exactly its print_NN.stl"};
 }
 
 }  // namespace parting

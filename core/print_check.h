@@ -32,4 +32,11 @@ CheckItem checkPrintSurface(const TriMesh& part, const Vec3& direction, const Pr
 std::vector<CheckItem> checkPrintPiece(const nlohmann::json& entry, const PrintSettings& settings,
                                        const std::string& dir);
 
+/// The global item "plate": print.3mf (result.json's print.plate.file), read
+/// with lib3mf, holds one build item per part, named "part NN", carrying
+/// exactly the triangles of print_NN.stl (the same corners in the same order,
+/// bitwise; so it is the solid the part rows check), placed resting on z = 0
+/// with no two pieces' footprints overlapping.
+CheckItem checkPrintPlate(const nlohmann::json& result, const std::string& dir);
+
 }  // namespace parting

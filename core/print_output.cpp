@@ -1,6 +1,7 @@
 #include "core/print_output.h"
 
 #include "core/mesh_io.h"
+#include "core/print_plate.h"
 
 #include <cstdio>
 #include <filesystem>
@@ -45,12 +46,16 @@ std::vector<json> writePrintFiles(const std::string& dirName, const PrintResult&
                                   json* summary) {
   const fs::path dir(dirName);
   std::vector<json> parts;
+  std::vector<const TriMesh*> solids;
   for (int id = 0; id < static_cast<int>(print.pieces.size()); ++id) {
     const PrintPiece& p = print.pieces[id];
     writeStl((dir / printFileName(id, "stl")).string(), p.solid);
     writeObj((dir / printFileName(id, "obj")).string(), p.solid);
     parts.push_back(pieceJson(id, p));
+    solids.push_back(&p.solid);
   }
+  const PlateLayout layout = layoutPlate(solids);
+  writePlate((dir / kPlateFile).string(), solids, layout, units);
   *summary = {{"overhang_angle", print.settings.overhangAngle},
               {"base_tolerance", print.settings.baseTolerance},
               {"units", units},
@@ -58,7 +63,8 @@ std::vector<json> writePrintFiles(const std::string& dirName, const PrintResult&
                               "frame.to_input places a piece back in the input"},
               {"support_area", print.supportArea()},
               {"support_free", print.supportFree()},
-              {"solids_ok", print.allSolid()}};
+              {"solids_ok", print.allSolid()},
+              {"plate", plateJson(kPlateFile, layout, units)}};
   return parts;
 }
 
