@@ -97,6 +97,7 @@ struct Sweep {
   TriMesh mesh;
   std::array<Vec3, 2> box;
   std::string problem; ///< empty when it is a valid solid that corefinement may use
+  double grown = 0.0;   ///< the margin it was grown by
 };
 
 std::vector<Sweep> makeSweeps(const std::vector<TriMesh>& surfaces, const std::vector<MoldPiece>& pieces,
@@ -118,6 +119,7 @@ std::vector<Sweep> makeSweeps(const std::vector<TriMesh>& surfaces, const std::v
     // the margin; a smaller margin may not.
     for (const double grow : {margin, 0.5 * margin, 0.25 * margin}) {
       s.mesh = moldBlock(grownSurface(surfaces[i], grow), top + wall);
+      s.grown = grow;
       for (Vec3& p : s.mesh.V) p = f.toInput(p);
       s.box = boundingBox(s.mesh);
       const SolidReport check = checkSolid(s.mesh);
@@ -448,7 +450,11 @@ MoldResult moldParts(const std::vector<TriMesh>& parts, const std::vector<Vec3>&
           problem.empty() ? carve(blocks[j], earlier, sweeps[attempt], diagonal, progress, &problem) : blocks[j]);
       piece.solidCheck = checkSolid(solid);
       piece.solid = solid;
+      // The least any earlier piece's sweep was grown by (a quarter of the
+      // margin where the margin folded it): the gap it surely keeps.
       piece.clearance = margins[attempt];
+      for (const int e : earlier)
+        if (sweeps[attempt][e].problem.empty()) piece.clearance = std::min(piece.clearance, sweeps[attempt][e].grown);
       piece.carveProblem = problem;
       if (piece.solidCheck.ok() || !blockProblem.empty() || earlier.empty()) break;
     }

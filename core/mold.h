@@ -96,7 +96,8 @@ struct MoldPiece {
   int carveRank = 0;        ///< position in the carving order (largest cavity first): the piece lost what the
                             ///< pieces of lower rank sweep through when pulled
   std::string carveProblem; ///< why a carving step failed (empty = fine); the piece then still overlaps
-  double clearance = 0.0;   ///< the margin its carving kept from the earlier pieces' sweeps (model units)
+  double clearance = 0.0;   ///< the least margin the earlier pieces' sweeps were grown by: the gap it keeps
+                            ///< from them (model units)
   double cavityCoverage = 1.0;  ///< share of its part's area the piece still molds; below kMinCavityCoverage
                                 ///< the carving took part of the cavity (an earlier piece's path crosses the
                                 ///< part, as at an inside corner between parts) and the mold is incomplete
