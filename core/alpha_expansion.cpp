@@ -1022,8 +1022,9 @@ std::shared_ptr<const LabelingModel> AlphaExpansionSolver::prepare(const Segment
                                                                    const Progress& progress) {
   return LabelingModel::fromSegmentation(problem, true, progress);
 }
-std::shared_ptr<const LabelingModel> AlphaExpansionSolver::prepare(const MrfProblem& problem) {
-  return LabelingModel::fromMrf(problem, true);
+std::shared_ptr<const LabelingModel> AlphaExpansionSolver::prepare(const MrfProblem& problem,
+                                                                   const Progress& progress) {
+  return LabelingModel::fromMrf(problem, true, progress);
 }
 
 void AlphaExpansionSolver::initializeRandom(uint64_t seed, StartLabeling start) { impl_->initialize(seed, start); }

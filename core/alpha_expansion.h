@@ -139,7 +139,7 @@ class AlphaExpansionSolver {
   /// Throws Cancelled if progress is cancelled (the dominance test can take a
   /// while where many large sets nearly nest).
   static std::shared_ptr<const Model> prepare(const SegmentationProblem& problem, const Progress& progress = {});
-  static std::shared_ptr<const Model> prepare(const MrfProblem& problem);
+  static std::shared_ptr<const Model> prepare(const MrfProblem& problem, const Progress& progress = {});
   /// Solver on a prepared model; constraints, lambda and shell start as the model's problem had them.
   AlphaExpansionSolver(std::shared_ptr<const Model> model, const AlphaExpansionOptions& options = {});
   ~AlphaExpansionSolver();

@@ -159,7 +159,7 @@ std::shared_ptr<LabelingModel> LabelingModel::fromSegmentation(const Segmentatio
   return m;
 }
 
-std::shared_ptr<LabelingModel> LabelingModel::fromMrf(const MrfProblem& p, bool withBlocks) {
+std::shared_ptr<LabelingModel> LabelingModel::fromMrf(const MrfProblem& p, bool withBlocks, const Progress& progress) {
   auto m = std::make_shared<LabelingModel>();
   m->base.lambda = p.lambda;
   m->base.shell = p.shell;
@@ -176,7 +176,7 @@ std::shared_ptr<LabelingModel> LabelingModel::fromMrf(const MrfProblem& p, bool 
   }
   m->edges = p.edges;
   m->boundary.assign(m->numFaces, 0);  // the file's allowed labels already obey the boundary rule
-  finishModel(*m, withBlocks);
+  finishModel(*m, withBlocks, progress);
   return m;
 }
 
@@ -241,7 +241,7 @@ Energy evaluateEnergy(const MrfProblem& problem, const std::vector<int>& labels)
 }
 
 SegmentResult segmentMrf(const MrfProblem& problem, const SegmentOptions& options, const Progress& progress) {
-  return segment(AlphaExpansionSolver::prepare(problem), options, progress);
+  return segment(AlphaExpansionSolver::prepare(problem, progress), options, progress);
 }
 
 // ---------------------------------------------------------------------------

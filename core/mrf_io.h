@@ -83,7 +83,8 @@ struct LabelingModel {
   /// data (blocks, dominated labels) only if asked.
   static std::shared_ptr<LabelingModel> fromSegmentation(const SegmentationProblem& problem, bool withBlocks = true,
                                                          const Progress& progress = {});
-  static std::shared_ptr<LabelingModel> fromMrf(const MrfProblem& problem, bool withBlocks = true);
+  static std::shared_ptr<LabelingModel> fromMrf(const MrfProblem& problem, bool withBlocks = true,
+                                                const Progress& progress = {});
 
   /// Per-face FaceMaskBit masks for the given user constraints (empty masks = none).
   std::vector<uint8_t> faceMasks(const UserConstraints& constraints) const;
