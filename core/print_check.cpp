@@ -7,6 +7,7 @@
 
 #include <tbb/parallel_for.h>
 
+#include <array>
 #include <cmath>
 #include <filesystem>
 #include <sstream>
@@ -123,7 +124,7 @@ CheckItem checkPrintPlate(const nlohmann::json& result, const std::string& dir) 
   } catch (const std::exception& e) {
     return failed("plate", 1, e.what());
   }
-  const nlohmann::json& parts = result["parts"];
+  const nlohmann::json parts = result.value("parts", nlohmann::json::array());
   if (model.unit != kPlateUnit || plate.value("unit", "") != model.unit)
     return failed("plate", 1, path + ": unit \"" + model.unit + "\", result.json says \"" +
                                   plate.value("unit", "") + "\"");

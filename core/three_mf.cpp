@@ -8,11 +8,9 @@
 // includes them (see core/CMakeLists.txt).
 #include <Model/COM/NMR_DLLInterfaces.h>
 
+#include <algorithm>
 #include <array>
-#include <cmath>
-#include <cstdint>
 #include <cstdio>
-#include <limits>
 
 namespace parting {
 
