@@ -30,6 +30,10 @@ function(parting_add_test_dir pattern label)
     set(env "")
     if(PARTING_SANITIZE AND name MATCHES "^test_(render|editor|screenshot)")
       set(env "ASAN_OPTIONS=detect_leaks=0")
+    elseif(PARTING_SANITIZE)
+      # lib3mf's libzip leaks a little on every read (tests/lsan.supp); the
+      # parting processes the tests start inherit this.
+      set(env "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp:print_suppressions=0")
     endif()
     if(label)
       gtest_discover_tests(${name} TEST_PREFIX "${name}." DISCOVERY_TIMEOUT 60
