@@ -81,15 +81,18 @@ void appendFloat(std::string& out, double value) {
   out.append(buf, static_cast<size_t>(n));
 }
 
+/// x, y and z as floats, each after its own prefix.
+void appendFloats(std::string& out, const Vec3& v, const std::array<const char*, 3>& prefixes) {
+  for (int k = 0; k < 3; ++k) {
+    out += prefixes[k];
+    appendFloat(out, v[k]);
+  }
+}
+
 void appendMesh(std::string& xml, const TriMesh& mesh) {
   xml += "   <mesh>\n    <vertices>\n";
   for (const Vec3& v : mesh.V) {
-    xml += "     <vertex x=\"";
-    appendFloat(xml, v.x());
-    xml += "\" y=\"";
-    appendFloat(xml, v.y());
-    xml += "\" z=\"";
-    appendFloat(xml, v.z());
+    appendFloats(xml, v, {"     <vertex x=\"", "\" y=\"", "\" z=\""});
     xml += "\"/>\n";
   }
   xml += "    </vertices>\n    <triangles>\n";
@@ -115,12 +118,8 @@ std::string modelXml(const ThreeMfModel& model) {
   xml += " </resources>\n <build>\n";
   for (size_t i = 0; i < model.items.size(); ++i) {
     const Vec3& t = model.items[i].offset;
-    xml += "  <item objectid=\"" + std::to_string(i + 1) + "\" transform=\"1 0 0 0 1 0 0 0 1 ";
-    appendFloat(xml, t.x());
-    xml += ' ';
-    appendFloat(xml, t.y());
-    xml += ' ';
-    appendFloat(xml, t.z());
+    xml += "  <item objectid=\"" + std::to_string(i + 1) + "\" transform=\"1 0 0 0 1 0 0 0 1";
+    appendFloats(xml, t, {" ", " ", " "});
     xml += "\"/>\n";
   }
   xml += " </build>\n</model>\n";

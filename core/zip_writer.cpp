@@ -56,6 +56,21 @@ void ZipWriter::write(const std::string& bytes) {
   written_ += bytes.size();
 }
 
+/// The run of fields the local header and the central directory entry both
+/// hold, from "version needed" to "extra field length".
+void ZipWriter::putSharedFields(std::string& s, const Entry& e) {
+  put16(s, kVersion);  // needed to extract
+  put16(s, 0);         // flags
+  put16(s, kDeflate);
+  put16(s, kDosTime);
+  put16(s, kDosDate);
+  put32(s, e.crc);
+  put32(s, e.compressedSize);
+  put32(s, e.size);
+  put16(s, static_cast<uint16_t>(e.name.size()));
+  put16(s, 0);  // extra field length
+}
+
 void ZipWriter::add(const std::string& name, const std::string& data) {
   constexpr uint64_t kMax = std::numeric_limits<uint32_t>::max();
   if (data.size() >= kMax || written_ >= kMax) throw InputError(path_, "larger than 4 GiB (ZIP64 is not written)");
@@ -68,16 +83,7 @@ void ZipWriter::add(const std::string& name, const std::string& data) {
   e.offset = static_cast<uint32_t>(written_);
   std::string header;
   put32(header, 0x04034b50);  // local file header
-  put16(header, kVersion);
-  put16(header, 0);  // flags
-  put16(header, kDeflate);
-  put16(header, kDosTime);
-  put16(header, kDosDate);
-  put32(header, e.crc);
-  put32(header, e.compressedSize);
-  put32(header, e.size);
-  put16(header, static_cast<uint16_t>(name.size()));
-  put16(header, 0);  // extra field length
+  putSharedFields(header, e);
   header += name;
   write(header);
   write(packed);
@@ -90,16 +96,7 @@ void ZipWriter::finish() {
   for (const Entry& e : entries_) {
     put32(directory, 0x02014b50);  // central directory header
     put16(directory, kVersion);    // made by
-    put16(directory, kVersion);    // needed
-    put16(directory, 0);
-    put16(directory, kDeflate);
-    put16(directory, kDosTime);
-    put16(directory, kDosDate);
-    put32(directory, e.crc);
-    put32(directory, e.compressedSize);
-    put32(directory, e.size);
-    put16(directory, static_cast<uint16_t>(e.name.size()));
-    put16(directory, 0);  // extra
+    putSharedFields(directory, e);
     put16(directory, 0);  // comment
     put16(directory, 0);  // disk
     put16(directory, 0);  // internal attributes

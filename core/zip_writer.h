@@ -30,6 +30,7 @@ class ZipWriter {
     uint32_t crc = 0, compressedSize = 0, size = 0, offset = 0;
   };
   void write(const std::string& bytes);
+  static void putSharedFields(std::string& s, const Entry& e);
 
   std::string path_;
   std::ofstream out_;
