@@ -852,15 +852,16 @@ CheckReport checkOutputDirectory(const std::string& inputPath, const std::string
   }
   // --process print (core/print_check.h): each piece a solid, its support re-measured.
   if (result && params.print) {
+    std::vector<TriMesh> printSolids(entries.size());  // as read for the part rows, for the plate row
     tbb::parallel_for(size_t(0), entries.size(), [&](size_t i) {
       progress.checkCancel();
       std::vector<CheckItem> items =
-          entries[i].readable ? checkPrintPiece((*result)["parts"][i], *params.print, outDir)
+          entries[i].readable ? checkPrintPiece((*result)["parts"][i], *params.print, outDir, &printSolids[i])
                               : std::vector<CheckItem>{skippedItem("solid", "part file unreadable"),
                                                        skippedItem("support", "part file unreadable")};
       report.parts[i].items.insert(report.parts[i].items.end(), items.begin(), items.end());
     });
-    report.global.push_back(checkPrintPlate(*result, outDir));
+    report.global.push_back(checkPrintPlate(*result, outDir, printSolids));
   }
   // --process mold (core/mold_check.h): each piece a solid; the removal verdict re-derived from the files.
   if (result && result->value("process", std::string()) == "mold") {

@@ -61,7 +61,7 @@ CheckItem checkPrintSurface(const TriMesh& part, const Vec3& direction, const Pr
 }
 
 std::vector<CheckItem> checkPrintPiece(const nlohmann::json& entry, const PrintSettings& settings,
-                                       const std::string& dir) {
+                                       const std::string& dir, TriMesh* solidOut) {
   const nlohmann::json print = entry.value("print", nlohmann::json());
   if (!print.is_object() || print.value("solid", "").empty())
     return {failed("solid", 1, "result.json: part has no \"print\" entry with a \"solid\" file"),
@@ -75,6 +75,7 @@ std::vector<CheckItem> checkPrintPiece(const nlohmann::json& entry, const PrintS
     items.push_back(failed("support", 1, e.what()));
     return items;
   }
+  if (solidOut) *solidOut = solid;
   const SupportReport s = printSupport(solid, Vec3::UnitZ(), settings);
   const double claimedArea = print.value("support_area", -1.0);
   const int claimedIslands = print.value("islands", -1);
@@ -113,7 +114,7 @@ std::string compareCorners(const TriMesh& object, const TriMesh& stl) {
 
 }  // namespace
 
-CheckItem checkPrintPlate(const nlohmann::json& result, const std::string& dir) {
+CheckItem checkPrintPlate(const nlohmann::json& result, const std::string& dir, const std::vector<TriMesh>& solids) {
   const nlohmann::json plate = result.value("print", nlohmann::json::object()).value("plate", nlohmann::json());
   if (!plate.is_object() || !plate.value("file", nlohmann::json()).is_string())
     return failed("plate", 1, "result.json: print has no \"plate\" with a \"file\"");
@@ -128,7 +129,7 @@ CheckItem checkPrintPlate(const nlohmann::json& result, const std::string& dir) 
   if (model.unit != kPlateUnit || plate.value("unit", "") != model.unit)
     return failed("plate", 1, path + ": unit \"" + model.unit + "\", result.json says \"" +
                                   plate.value("unit", "") + "\"");
-  if (model.items.size() != parts.size())
+  if (model.items.size() != parts.size() || solids.size() != parts.size())
     return failed("plate", 1, path + ": " + std::to_string(model.items.size()) + " build items for " +
                                   std::to_string(parts.size()) + " parts");
   const int n = static_cast<int>(parts.size());
@@ -144,17 +145,17 @@ CheckItem checkPrintPlate(const nlohmann::json& result, const std::string& dir) 
     TriMesh placed = item.mesh;
     for (Vec3& v : placed.V) v += item.offset;
     boxes[i] = boundingBox(placed);
-    try {
-      // The same triangles and floats as the STL, whose row "solid" checks it
-      // as a solid: the slicer gets that solid.
-      const std::string stlFile = parts[i].value("print", nlohmann::json::object()).value("solid", "");
-      const std::string differs = compareCorners(item.mesh, readTriangles((fs::path(dir) / stlFile).string()));
-      if (!differs.empty()) {
-        problem = item.name + " differs from " + stlFile + ": " + differs;
-        return;
-      }
-    } catch (const std::exception& e) {
-      problem = e.what();
+    // The same triangles and floats as the STL, whose row "solid" checks it
+    // as a solid: the slicer gets that solid.
+    if (solids[i].F.empty()) {
+      problem = "part " + std::to_string(i) + "'s print STL is unreadable (see its rows)";
+      return;
+    }
+    const std::string differs = compareCorners(item.mesh, solids[i]);
+    if (!differs.empty()) {
+      const nlohmann::json print = parts[i].is_object() ? parts[i].value("print", nlohmann::json()) : nlohmann::json();
+      problem = item.name + " differs from " + (print.is_object() ? print.value("solid", "its STL") : "its STL") +
+                ": " + differs;
       return;
     }
     const double scale = std::max(1.0, (boxes[i][1] - boxes[i][0]).maxCoeff());

@@ -29,14 +29,16 @@ CheckItem checkPrintSurface(const TriMesh& part, const Vec3& direction, const Pr
                             int claimedOverhangFaces);
 
 /// The items "solid" and "support" of one part's piece; `entry` is result.json's parts[i].
+/// `solid`, if given, receives the piece as read from its STL (left empty when unreadable).
 std::vector<CheckItem> checkPrintPiece(const nlohmann::json& entry, const PrintSettings& settings,
-                                       const std::string& dir);
+                                       const std::string& dir, TriMesh* solid = nullptr);
 
 /// The global item "plate": print.3mf (result.json's print.plate.file), read
 /// with lib3mf, holds one build item per part, named "part NN", carrying
 /// exactly the triangles of print_NN.stl (the same corners in the same order,
 /// bitwise; so it is the solid the part rows check), placed resting on z = 0
-/// with no two pieces' footprints overlapping.
-CheckItem checkPrintPlate(const nlohmann::json& result, const std::string& dir);
+/// with no two pieces' footprints overlapping. `solids[i]` is print_NN.stl of
+/// part i as checkPrintPiece read it (empty when unreadable).
+CheckItem checkPrintPlate(const nlohmann::json& result, const std::string& dir, const std::vector<TriMesh>& solids);
 
 }  // namespace parting

@@ -46,16 +46,14 @@ std::vector<json> writePrintFiles(const std::string& dirName, const PrintResult&
                                   json* summary) {
   const fs::path dir(dirName);
   std::vector<json> parts;
-  std::vector<const TriMesh*> solids;
   for (int id = 0; id < static_cast<int>(print.pieces.size()); ++id) {
     const PrintPiece& p = print.pieces[id];
     writeStl((dir / printFileName(id, "stl")).string(), p.solid);
     writeObj((dir / printFileName(id, "obj")).string(), p.solid);
     parts.push_back(pieceJson(id, p));
-    solids.push_back(&p.solid);
   }
-  const PlateLayout layout = layoutPlate(solids);
-  writePlate((dir / kPlateFile).string(), solids, layout, units);
+  const PlateLayout layout = print.plate();
+  writePlate((dir / kPlateFile).string(), print.solids(), layout, units);
   *summary = {{"overhang_angle", print.settings.overhangAngle},
               {"base_tolerance", print.settings.baseTolerance},
               {"units", units},

@@ -136,10 +136,9 @@ TEST(PrintPlate, CheckPassesTheWrittenPlateAndCatchesOneThatDiffers) {
   // Tampered plates are made from the pieces themselves (a file read back
   // and written again would round twice).
   ASSERT_TRUE(result.print);
-  std::vector<const TriMesh*> solids;
-  for (const PrintPiece& p : result.print->pieces) solids.push_back(&p.solid);
+  const std::vector<const TriMesh*> solids = result.print->solids();
   ASSERT_GE(solids.size(), 2u) << "a sphere prints as two pieces";
-  const PlateLayout layout = layoutPlate(solids);
+  const PlateLayout layout = result.print->plate();
   ThreeMfModel written;
   for (size_t i = 0; i < solids.size(); ++i)
     written.items.push_back({plateObjectName(static_cast<int>(i)), *solids[i], layout.offsets[i]});
