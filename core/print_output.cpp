@@ -52,8 +52,8 @@ std::vector<json> writePrintFiles(const std::string& dirName, const PrintResult&
     writeObj((dir / printFileName(id, "obj")).string(), p.solid);
     parts.push_back(pieceJson(id, p));
   }
-  const PlateLayout layout = print.plate();
-  writePlate((dir / kPlateFile).string(), print.solids(), layout, units);
+  const PlateLayout layout = printPlate(print);
+  writePlate((dir / kPlateFile).string(), printSolids(print), layout, units);
   *summary = {{"overhang_angle", print.settings.overhangAngle},
               {"base_tolerance", print.settings.baseTolerance},
               {"units", units},

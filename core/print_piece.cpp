@@ -876,14 +876,6 @@ bool PrintResult::allSolid() const {
   return std::all_of(pieces.begin(), pieces.end(), [](const PrintPiece& p) { return p.solidCheck.ok(); });
 }
 
-std::vector<const TriMesh*> PrintResult::solids() const {
-  std::vector<const TriMesh*> out;
-  for (const PrintPiece& p : pieces) out.push_back(&p.solid);
-  return out;
-}
-
-PlateLayout PrintResult::plate() const { return layoutPlate(solids()); }
-
 PrintResult printParts(const std::vector<TriMesh>& parts, const std::vector<Vec3>& directions,
                        const PrintSettings& settings, const TriMesh& whole, const Progress& progress) {
   PrintResult result;

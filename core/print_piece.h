@@ -16,7 +16,6 @@
 #include "core/fabrication_frame.h"
 #include "core/mesh.h"
 #include "core/print.h"
-#include "core/print_plate.h"
 #include "core/progress.h"
 #include "core/solid_check.h"
 
@@ -49,8 +48,6 @@ struct PrintResult {
   double supportArea() const;
   bool supportFree() const;        ///< every piece prints without support
   bool allSolid() const;           ///< every piece passed the solid check
-  std::vector<const TriMesh*> solids() const;  ///< the pieces' solids, in part order
-  PlateLayout plate() const;       ///< where print.3mf puts each piece (layoutPlate of solids())
 };
 
 /// Closes and orients every part (input coordinates; parts[i] goes along

@@ -51,6 +51,14 @@ PlateLayout layoutPlate(const std::vector<const TriMesh*>& pieces, const PlateOp
   return layout;
 }
 
+std::vector<const TriMesh*> printSolids(const PrintResult& print) {
+  std::vector<const TriMesh*> out;
+  for (const PrintPiece& p : print.pieces) out.push_back(&p.solid);
+  return out;
+}
+
+PlateLayout printPlate(const PrintResult& print) { return layoutPlate(printSolids(print)); }
+
 std::string plateObjectName(int id) {
   char buf[32];
   std::snprintf(buf, sizeof buf, "part %02d", id);

@@ -5,6 +5,7 @@
 #pragma once
 
 #include "core/mesh.h"
+#include "core/print_piece.h"
 
 #include <nlohmann/json.hpp>
 
@@ -37,6 +38,11 @@ PlateLayout layoutPlate(const std::vector<const TriMesh*>& pieces, const PlateOp
 /// numbers are written as millimetres, which is what slicers assume for
 /// unitless STL as well (result.json and the file's Description say so).
 inline constexpr const char* kPlateUnit = "millimeter";
+
+/// The pieces' solids of a print result, in part order, and their layout:
+/// the one layout print.3mf, result.json and the CLI summary all use.
+std::vector<const TriMesh*> printSolids(const PrintResult& print);
+PlateLayout printPlate(const PrintResult& print);
 
 /// "part NN": the object name of piece `id` in print.3mf, matching print_NN.stl.
 std::string plateObjectName(int id);

@@ -1,6 +1,7 @@
 #include "core/process_summary.h"
 
 #include "core/print_output.h"
+#include "core/print_plate.h"
 
 #include <cstdarg>
 #include <cstdio>
@@ -113,7 +114,7 @@ void printSummary(const PrintResult& print, LengthUnit units, std::vector<Summar
   }
   if (print.supportFree()) out.push_back({"print: every piece prints without support"});
   else out.push_back({"print: some pieces need support (see above)", true});
-  const PlateLayout plate = print.plate();  // as writePrintFiles lays them out
+  const PlateLayout plate = printPlate(print);  // as writePrintFiles lays them out
   out.push_back({format("print: %s holds all %zu pieces on one plate, %.4g x %.4g (%s)", kPlateFile,
                         print.pieces.size(), plate.width, plate.depth, unitName(units))});
 }

@@ -136,9 +136,9 @@ TEST(PrintPlate, CheckPassesTheWrittenPlateAndCatchesOneThatDiffers) {
   // Tampered plates are made from the pieces themselves (a file read back
   // and written again would round twice).
   ASSERT_TRUE(result.print);
-  const std::vector<const TriMesh*> solids = result.print->solids();
+  const std::vector<const TriMesh*> solids = printSolids(*result.print);
   ASSERT_GE(solids.size(), 2u) << "a sphere prints as two pieces";
-  const PlateLayout layout = result.print->plate();
+  const PlateLayout layout = printPlate(*result.print);
   ThreeMfModel written;
   for (size_t i = 0; i < solids.size(); ++i)
     written.items.push_back({plateObjectName(static_cast<int>(i)), *solids[i], layout.offsets[i]});
