@@ -198,8 +198,11 @@ void EditorApp::pullSnapshot() {
   // most frames cheap (cached scene), so the panel stays responsive while the
   // worker publishes every 30 ms; on a GPU the cost is ~1 ms and every
   // snapshot is taken.
+  // Until an edit's first answer is on screen, every snapshot is taken: that
+  // answer is what the user waits for.
   const auto now = Clock::now();
-  if (now - lastPull_ < 4 * lastRedrawCost_) return;
+  const bool awaitingAnswer = pendingEdit_ && !pendingEdit_->changed;
+  if (!awaitingAnswer && now - lastPull_ < 4 * lastRedrawCost_) return;
   lastPull_ = now;
   std::shared_ptr<const Snapshot> snap = worker_.latest();
   shownGeneration_ = snap->generation;

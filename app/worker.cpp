@@ -479,7 +479,8 @@ void OptimizationWorker::loop() {
         computeSets();
       } else if (s.needSets) {
         s.stage = "stopped";
-      } else if (s.checkFeasibility && s.sets) {
+      } else if (s.checkFeasibility && s.sets && !(s.running && s.solver && s.solver->settling())) {
+        // After the moves an edit queued: they answer a stroke, this only warns.
         s.checkFeasibility = false;
         for (const ConstraintIssue& issue : checkConstraintFeasibility(s.mesh->topology, *s.sets, s.constraints)) {
           s.log(LogEntry::Level::Warning, "infeasible: " + issue.message, issue.faces);

@@ -142,6 +142,21 @@ struct AlphaExpansionSolver::Impl {
   std::vector<char> disabled;  // per label: kept out of expansions during a label-removal trial
   ExpansionStats stats;
 
+  // Moves an edit queues ahead of the cycle (setConstraints, setLambda): local
+  // ones, whose variables are only the faces in `window`, the last constraint
+  // edit's neighbourhood; or full expansions of the labels in use.
+  struct QueuedMove {
+    int label = -1;
+    bool local = false;
+  };
+  std::vector<QueuedMove> queued;
+  size_t queuedPos = 0;
+  int localPasses = 0;           // passes over the local moves so far
+  bool queuedImproved = false;   // some move of the current pass improved
+  std::vector<char> window;      // per face, for local moves
+  std::vector<int> windowFaces;  // the faces with window[f] set
+  static constexpr int kLocalPasses = 3;
+
   // Expansion scratch, reused by every expansion.
   std::unique_ptr<FlowGraph> graph;
   std::vector<int> nodeOf, nodeFace, varCount, auxOf, switched, forcedHard, touched;
@@ -378,7 +393,121 @@ struct AlphaExpansionSolver::Impl {
     refreshNoSeam();
     rebuild();
     pos = 0;
+    clearQueue();
     initialized = true;
+  }
+
+  // --- edits ----------------------------------------------------------------
+
+  void clearQueue() {
+    queued.clear();
+    queuedPos = 0;
+    queuedImproved = false;
+  }
+
+  /// A constraint edit: faces `changed` take new masks (and, where repair()
+  /// moved them, new labels). Only the terms on their edges can change (a
+  /// face's Eq. 7 flag reads its own mask and label), so those are taken out
+  /// of the sums, the faces updated, and the terms added back; only labels
+  /// whose expansion can see the change become dirty. The stamps are those an
+  /// accepted move leaves: the changed faces' blocks and their neighbours',
+  /// and a drop stamp on labels that lost faces. Then the local moves around
+  /// the faces are queued.
+  void applyConstraintEdit(const std::vector<int>& changed, const std::vector<int>& newLabels,
+                           std::vector<uint8_t> newMask) {
+    mask = std::move(newMask);
+    if (changed.empty()) return;
+    ++stepIndex;
+    std::vector<int> edges;
+    for (const int f : changed)
+      for (int k = model->adjOffset[f]; k < model->adjOffset[f + 1]; ++k) edges.push_back(model->adjEdge[k]);
+    std::sort(edges.begin(), edges.end());
+    edges.erase(std::unique(edges.begin(), edges.end()), edges.end());
+    const auto account = [&](int sign) {
+      for (const int id : edges) {
+        const SeamEdge& e = model->edges[id];
+        const PairCost c = currentCost(e);
+        if (c == kSame) continue;
+        const double seam = seamOf(c, e, labels[e.f], labels[e.g]);
+        addBlockCost(e, sign * int64_t(c == kHard), sign * seam);
+        energy.hard += sign * int64_t(c == kHard);
+        energy.seam += sign * seam;
+      }
+    };
+    account(-1);
+    for (const int f : changed) {
+      if (newLabels[f] != labels[f]) {
+        removeFromLabel(f, labels[f]);  // drop stamp
+        addToLabel(f, newLabels[f]);
+        labels[f] = newLabels[f];
+      }
+      const ModelLabel& L = model->labels[labels[f]];
+      noSeam[f] = LabelingModel::entryNoSeam(L.flags[entryOf(L, f)], mask[f]);
+      blockStamp[model->faceBlock[f]] = stepIndex;
+      for (int k = model->adjOffset[f]; k < model->adjOffset[f + 1]; ++k)
+        blockStamp[model->faceBlock[model->adjFace[k]]] = stepIndex;
+    }
+    account(+1);
+    energy.labelCost = 0.0;
+    for (const int l : used) energy.labelCost += cost(l);
+    sinceImprovement = 0;
+    growWindow(changed);
+    localPasses = 0;
+    queueLocalMoves();
+  }
+
+  /// The window of the local moves: `seeds` grown ring by ring over the face
+  /// adjacency to at least options.localWindowFaces faces (and four times the
+  /// seeds), so that a move can reach the seams around a painted region.
+  void growWindow(const std::vector<int>& seeds) {
+    for (const int f : windowFaces) window[f] = 0;
+    windowFaces.clear();
+    const size_t target = std::max<size_t>(size_t(std::max(options.localWindowFaces, 0)), 4 * seeds.size());
+    // A window of half the mesh is no cheaper than the full expansions that follow.
+    if (options.localWindowFaces <= 0 || 2 * target > size_t(model->numFaces)) return;
+    window.resize(model->numFaces, 0);
+    for (const int f : seeds)
+      if (!window[f]) window[f] = 1, windowFaces.push_back(f);
+    size_t ringStart = 0;
+    while (windowFaces.size() < target && ringStart < windowFaces.size()) {
+      const size_t ringEnd = windowFaces.size();
+      for (size_t i = ringStart; i < ringEnd; ++i) {
+        const int f = windowFaces[i];
+        for (int k = model->adjOffset[f]; k < model->adjOffset[f + 1]; ++k) {
+          const int g = model->adjFace[k];
+          if (!window[g]) window[g] = 1, windowFaces.push_back(g);
+        }
+      }
+      ringStart = ringEnd;
+    }
+  }
+
+  /// Local moves for the labels in use in the window, most faces there first
+  /// (the two sides of a painted seam, then smaller neighbours).
+  void queueLocalMoves() {
+    clearQueue();
+    if (windowFaces.empty()) return;
+    std::vector<std::pair<int, int>> inWindow;  // (-faces in the window, label)
+    for (const int f : windowFaces) {
+      const int l = labels[f];
+      if (varCount[l]++ == 0) touched.push_back(l);  // expansion scratch, released below
+    }
+    for (const int l : touched) inWindow.emplace_back(-varCount[l], l);
+    for (const int l : touched) varCount[l] = 0;
+    touched.clear();
+    std::sort(inWindow.begin(), inWindow.end());
+    for (const auto& [negCount, l] : inWindow) queued.push_back({l, true});
+  }
+
+  /// After a lambda change every label's cost changed: all are dirty, and the
+  /// labels in use, largest first, are tried before the cycle goes on (the
+  /// first to swallow a neighbour answers a raised lambda).
+  void applyLambdaEdit() {
+    rebuild();
+    clearQueue();
+    std::vector<int> inUse = used;
+    std::sort(inUse.begin(), inUse.end(), [&](int a, int b) { return count[a] != count[b] ? count[a] > count[b] : a < b; });
+    for (const int l : inUse) queued.push_back({l, false});
   }
 
   // --- skip tests -----------------------------------------------------------
@@ -554,12 +683,14 @@ struct AlphaExpansionSolver::Impl {
   // --- one expansion --------------------------------------------------------
 
   /// The variables of the expansion: faces of L_alpha not labelled alpha that may take it.
-  int collectVariables(int alpha) {
+  /// With `local`, only faces of the last edit's window (a restricted move: every face outside stays).
+  int collectVariables(int alpha, bool local) {
     const ModelLabel& L = model->labels[alpha];
     int n = 0;
     for (int i = 0; i < L.size; ++i) {
       const int f = L.faces[i];
       if (labels[f] == alpha || !LabelingModel::entryAllowed(L.flags[i], mask[f])) continue;
+      if (local && !window[f]) continue;
       nodeOf[f] = n;
       nodeFace[n] = f;
       nodeNoSeam[n] = LabelingModel::entryNoSeam(L.flags[i], mask[f]);
@@ -721,9 +852,11 @@ struct AlphaExpansionSolver::Impl {
     return changed;
   }
 
-  /// Expansion on alpha; returns the faces that switched (0 if rejected or skipped).
-  int expand(int alpha, const NearCost& near, bool* skipped) {
-    int n = collectVariables(alpha);
+  /// Expansion on alpha (restricted to the window if `local`); returns the
+  /// faces that switched (0 if rejected or skipped). The gain bounds hold for
+  /// a restricted move too: it is one of alpha's moves.
+  int expand(int alpha, const NearCost& near, bool* skipped, bool local = false) {
+    int n = collectVariables(alpha, local);
     int changed = 0;
     *skipped = true;
     if (n > 0 && !(options.skipHopeless && variableGain(alpha, near, n) <= eps)) {
@@ -767,10 +900,46 @@ struct AlphaExpansionSolver::Impl {
     lastTried[alpha] = stepIndex;  // also after success: an alpha-move is optimal among alpha-moves
   }
 
+  /// An expansion restricted to the window. It leaves lastTried alone: a
+  /// restricted move that fails proves nothing about alpha's full expansion.
+  void tryLocalExpansion(int alpha, ExpansionStep& r) {
+    r.label = alpha;
+    r.local = true;
+    ++stepIndex;
+    r.skipped = true;
+    if (disabled[alpha] || !searched(alpha)) return;
+    const NearCost near = nearCost(alpha);
+    if (options.skipHopeless && coarseGain(alpha, near) <= eps) return;
+    ++stats.localExpansions;
+    r.changedFaces = expand(alpha, near, &r.skipped, true);
+    r.improved = r.changedFaces > 0;
+  }
+
+  /// The next queued move. The cycle's position and convergence count stay
+  /// where they were: the cycle still has to pass over every label.
+  ExpansionStep queuedStep() {
+    const QueuedMove m = queued[queuedPos++];
+    ExpansionStep r;
+    if (m.local) tryLocalExpansion(m.label, r);
+    else tryExpansion(m.label, r);
+    if (m.local && r.skipped) ++stats.expansionsSkipped;  // tryExpansion counts its own
+    if (r.improved) sinceImprovement = 0;
+    queuedImproved = queuedImproved || r.improved;
+    if (queuedPos == queued.size()) {
+      const bool again = m.local && queuedImproved && ++localPasses < kLocalPasses;
+      queued.clear();
+      queuedPos = 0;
+      queuedImproved = false;
+      if (again) queueLocalMoves();  // the labels in the window may have changed
+    }
+    return r;
+  }
+
   ExpansionStep step() {
     if (!initialized) initialize(1, StartLabeling::kSeamFreeFirst);
-    ExpansionStep r;
     const int nl = numLabels();
+    if (nl > 0 && queuedPos < queued.size()) return queuedStep();
+    ExpansionStep r;
     if (nl == 0) {
       r.cycleDone = r.converged = true;
       return r;
@@ -1055,25 +1224,28 @@ int AlphaExpansionSolver::removeLabels(const Progress& progress, int64_t maxExpa
 void AlphaExpansionSolver::setConstraints(const UserConstraints& constraints) {
   Impl& s = *impl_;
   std::vector<uint8_t> masks = s.model->faceMasks(constraints);
-  if (s.initialized) {
-    std::vector<int> next = s.labels;
-    s.repair(next, masks);  // throws before anything changed
-    s.labels = std::move(next);
+  if (!s.initialized) {
+    s.mask = std::move(masks);
+    s.problem.constraints = constraints;
+    return;
   }
-  s.mask = std::move(masks);
+  std::vector<int> next = s.labels;
+  s.repair(next, masks);  // throws before anything changed
+  std::vector<int> changed;
+  for (int f = 0; f < s.model->numFaces; ++f)
+    if (masks[f] != s.mask[f] || next[f] != s.labels[f]) changed.push_back(f);
   s.problem.constraints = constraints;
-  if (s.initialized) {
-    s.refreshNoSeam();
-    s.rebuild();
-  }
+  s.applyConstraintEdit(changed, next, std::move(masks));
 }
+
+bool AlphaExpansionSolver::settling() const { return impl_->queuedPos < impl_->queued.size(); }
 
 void AlphaExpansionSolver::setLambda(double lambda) {
   if (!(lambda >= 0.0)) throw InputError("lambda must be >= 0 (got " + std::to_string(lambda) + ")");
   Impl& s = *impl_;
   s.problem.lambda = lambda;
   s.updateScale();
-  if (s.initialized) s.rebuild();
+  if (s.initialized) s.applyLambdaEdit();
 }
 
 const std::vector<int>& AlphaExpansionSolver::labels() const { return impl_->labels; }

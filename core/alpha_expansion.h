@@ -80,6 +80,12 @@ struct AlphaExpansionOptions {
   bool reduceGraph = true;     ///< cut only faces that may switch in an improving move (exact, see pinKeepers)
   bool skipDominated = true;   ///< never start from or expand a label another one can replace at no cost
                                ///< (core/label_dominance.h; exact for the optimum, the local search may differ)
+  /// After a constraint edit (setConstraints), the labels in use around the
+  /// changed faces first get expansions restricted to a neighbourhood of at
+  /// least this many faces grown from them: a small cut answers a brush
+  /// stroke at once, then the full expansions continue to a local minimum as
+  /// before. 0 turns the local moves off.
+  int localWindowFaces = 20000;
 };
 
 /// Outcome of one `step()` (one alpha-expansion).
@@ -88,6 +94,7 @@ struct ExpansionStep {
   bool skipped = false;       ///< proven unable to lower the energy, not solved
   bool improved = false;      ///< the labeling changed and the energy fell
   int changedFaces = 0;
+  bool local = false;         ///< a move restricted to the faces around the last edit, not a full expansion
   bool cycleDone = false;     ///< this step ended a pass over all labels
   bool converged = false;     ///< a full pass changed nothing: local minimum
 };
@@ -101,6 +108,7 @@ struct ExpansionStats {
   int64_t skippedDominated = 0;  ///< of expansionsSkipped: another label replaces alpha at no cost
   int64_t labelsDominated = 0;   ///< labels the search leaves out (see AlphaExpansionOptions::skipDominated)
   int64_t improvements = 0;      ///< expansions that were accepted
+  int64_t localExpansions = 0;   ///< moves restricted to an edit's neighbourhood (AlphaExpansionOptions::localWindowFaces)
   int64_t labelRemovalsTried = 0, labelRemovals = 0;  ///< label-removal moves tried / kept
 };
 
@@ -174,9 +182,16 @@ class AlphaExpansionSolver {
   int removeLabels(const Progress& progress = {}, int64_t maxExpansions = -1);
 
   /// Incremental edits (Sec 5.3): the energy changes, the labeling is kept and
-  /// later steps continue from it. Marks every label for re-examination.
+  /// later steps continue from it. setConstraints marks for re-examination the
+  /// labels whose sets reach the faces whose constraints changed (the others'
+  /// expansions would fail as they did before) and queues the local moves of
+  /// AlphaExpansionOptions::localWindowFaces; setLambda changes every label's
+  /// cost, so it marks every label, and tries the labels in use first.
   void setConstraints(const UserConstraints& constraints);
   void setLambda(double lambda);
+  /// True while moves queued by the last edit have not all been tried: the
+  /// caller may put other work (a feasibility check) after them.
+  bool settling() const;
 
   const std::vector<int>& labels() const;
   /// The label order the expansions cycle through (set by initializeRandom / setLabeling),

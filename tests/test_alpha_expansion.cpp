@@ -14,6 +14,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <functional>
 #include <random>
 #include <set>
@@ -89,8 +90,8 @@ TriMesh bumpySphere(int rings, int segments, double amplitude, int seed) {
 
 /// Random problem: front components of random directions plus the six axes,
 /// some entries flagged, a few faces painted no-seam.
-Scene randomScene(int seed) {
-  Scene s(bumpySphere(14, 28, 0.18, seed));
+Scene randomScene(int seed, int rings = 14) {
+  Scene s(bumpySphere(rings, 2 * rings, 0.18, seed));
   std::mt19937 rng(seed * 7 + 1);
   std::normal_distribution<double> gauss;
   for (const Vec3& d : axisDirections()) s.addFrontComponents(d);
@@ -456,6 +457,91 @@ TEST(AlphaExpansion, SetLambdaContinuesFromTheLabeling) {
     expectSameEnergy(solver.energy(), evaluateEnergy(p, solver.labels()));
   }
   EXPECT_LE(labelsUsed(solver.labels()), labelsUsed(before));
+}
+
+/// Faces within `rings` rings of the faces of interior edge e.
+std::vector<int> patchAround(const Scene& s, int e, int rings) {
+  std::vector<int> faces = {s.topo.edgeFaces[e][0], s.topo.edgeFaces[e][1]};
+  std::set<int> seen(faces.begin(), faces.end());
+  for (size_t start = 0; rings-- > 0;) {
+    const size_t end = faces.size();
+    for (size_t i = start; i < end; ++i)
+      for (int g : s.topo.faceNeighbors[faces[i]])
+        if (g >= 0 && seen.insert(g).second) faces.push_back(g);
+    start = end;
+  }
+  return faces;
+}
+
+TEST(AlphaExpansion, ConstraintEditSettlesLocallyThenToALocalMinimum) {
+  // A brush stroke: no-seam painted across a seam of a converged labeling.
+  // setConstraints keeps the labels whose sets do not reach the stroke clean
+  // and queues moves restricted to a window around it. They should remove the
+  // new hard terms (in two of these four scenes they do; the other two need a
+  // label not in use there, or cannot be met), and the run that follows must
+  // still end where no full expansion of any label (the whole-mesh reference
+  // move) lowers the energy.
+  // Without the local moves (window 0) the run alone must find the stroke:
+  // that checks which labels the edit marks for re-examination (the 5,600
+  // faces make 22 blocks, so a label can be wrongly left clean).
+  int64_t expansionsAfterEdit = 0, expansionsFromScratch = 0;
+  int fixedLocally = 0;
+  for (int run = 0; run < 8; ++run) {
+    const int seed = run / 2 + 1;
+    const bool local = run % 2 == 0;
+    Scene s = randomScene(seed + 50, 38);
+    SegmentationProblem p = s.problem(seed % 2 ? 0.3 : 1000.0, seed % 3 != 0);
+    AlphaExpansionOptions options;
+    options.localWindowFaces = local ? 200 : 0;
+    AlphaExpansionSolver solver(p, options);
+    solver.initializeRandom(seed);
+    solver.run();
+    ASSERT_EQ(solver.energy().hard, 0) << "seed " << seed;
+    const std::vector<int> seam = seamEdgeIds(s, solver.labels());
+    ASSERT_FALSE(seam.empty()) << "seed " << seed;
+    UserConstraints c;
+    c.noSeam.assign(s.mesh.numFaces(), 0);
+    for (int f : patchAround(s, seam[seam.size() / 2], 1)) c.noSeam[f] = 1;
+    const int64_t runBefore = solver.stats().expansionsRun;
+    solver.setConstraints(c);
+    ASSERT_GT(solver.energy().hard, 0) << "seed " << seed << ": the stroke crosses a seam";
+    SegmentationProblem edited = p;
+    edited.constraints = c;
+    expectSameEnergy(solver.energy(), evaluateEnergy(edited, solver.labels()));  // the edit's terms, updated in place
+    ASSERT_EQ(solver.settling(), local);
+    int localSteps = 0;
+    while (solver.settling()) {
+      const ExpansionStep st = solver.step();
+      EXPECT_TRUE(st.local);
+      EXPECT_FALSE(st.converged);
+      ++localSteps;
+    }
+    EXPECT_EQ(solver.stats().localExpansions > 0, local) << "seed " << seed;
+    EXPECT_LE(localSteps, 40) << "a few labels around the stroke, a few passes";
+    // The window holds the labels in use around the stroke; a fix that needs
+    // another label, or faces farther away, is left to the full expansions.
+    const int64_t hardAfterLocal = solver.energy().hard;
+    fixedLocally += local && hardAfterLocal == 0;
+    solver.run();
+    EXPECT_LE(solver.energy().hard, hardAfterLocal);
+    if (local) expansionsAfterEdit += solver.stats().expansionsRun - runBefore;
+    p = edited;
+    expectSameEnergy(solver.energy(), evaluateEnergy(p, solver.labels()));
+    const bench::RefProblem ref(p);
+    for (int alpha = 0; alpha < static_cast<int>(s.sets.size()); ++alpha) {
+      const Energy move = ref.energy(bench::expansionMove(ref, solver.labels(), alpha));
+      EXPECT_FALSE(move < solver.energy()) << "seed " << seed << ": the expansion of label " << alpha << " still improves";
+    }
+    if (!local) continue;
+    AlphaExpansionSolver fresh(p, options);
+    fresh.initializeRandom(seed);
+    fresh.run();
+    expansionsFromScratch += fresh.stats().expansionsRun;
+  }
+  std::printf("strokes answered by the local moves alone: %d of 4; expansions after the edits %lld, from scratch %lld\n",
+              fixedLocally, (long long)expansionsAfterEdit, (long long)expansionsFromScratch);
+  EXPECT_GE(fixedLocally, 2);
+  EXPECT_LT(expansionsAfterEdit, expansionsFromScratch);
 }
 
 TEST(AlphaExpansion, EveryStepIsAnOptimalExpansionMove) {
