@@ -29,6 +29,29 @@ void printSummary(const PipelineResult& result, const CheckReport& report, const
   std::fprintf(stderr, "parting: check %s -> %s\n", report.ok ? "passed" : "FAILED", outDir.c_str());
 }
 
+/// One line when parts stay farther from their input than --max-deviation:
+/// the repair (Sec 6.4 fallback, "How the search finds valid parts") gives
+/// up after --repair-rounds, and the output is still written and checked
+/// (the check's own bound is 5%), so the user must hear it here.
+std::string deviationWarning(const PipelineResult& result) {
+  const DeformedResult& d = result.deformed;
+  const double bound = result.options.maxPartDeviation;
+  int over = 0, worst = -1;
+  for (size_t p = 0; p < d.partDeviation.size(); ++p) {
+    if (!(d.partDeviation[p] > bound)) continue;
+    ++over;
+    if (worst < 0 || d.partDeviation[p] > d.partDeviation[worst]) worst = static_cast<int>(p);
+  }
+  if (over == 0) return "";
+  char line[256];
+  std::snprintf(line, sizeof line,
+                "warning: %d part%s farther from the input than --max-deviation %.3g%% after %d repair round%s "
+                "(worst: part %02d, %.3g%% of the diagonal); see result.json parts[].hausdorff",
+                over, over == 1 ? " is" : "s are", 100.0 * bound, result.repairRounds, result.repairRounds == 1 ? "" : "s",
+                worst, 100.0 * d.partDeviation[worst]);
+  return line;
+}
+
 }  // namespace
 
 int runSegment(const SegmentArgs& args) {
@@ -59,6 +82,7 @@ int runSegment(const SegmentArgs& args) {
     const std::string checkedInput = args.input.empty() ? args.outDir + "/input.obj" : args.input;
     const CheckReport report = checkOutputDirectory(checkedInput, args.outDir, CheckOptions{}, cli.progress());
     if (!args.quiet) printSummary(result, report, args.outDir);
+    if (const std::string w = deviationWarning(result); !w.empty()) std::fprintf(stderr, "parting: %s\n", w.c_str());
     for (const std::string& f : result.deformed.failures) std::fprintf(stderr, "parting: constraint not met: %s\n", f.c_str());
     if (!report.ok) {
       std::fprintf(stderr, "%s", report.toTable().c_str());

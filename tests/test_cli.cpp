@@ -319,6 +319,20 @@ TEST(Cli, SameSeedSameLabels) {
   EXPECT_EQ(la, lb);
 }
 
+TEST(Cli, PartsFartherThanMaxDeviationAreNamed) {
+  // With no repair allowed, a bound no deformed part can meet must be reported
+  // (the output is still written and passes the check's own 5% bound).
+  const std::string dir = test::scratchDir("cli_deviation");
+  const std::string common = " segment --process surface --directions 100 --restarts 1 --repair-rounds 0 -o '" + dir;
+  std::string output;
+  ASSERT_EQ(test::runCommand(exe() + common + "/tight' --max-deviation 1e-6 2>&1", &output), 0) << output;
+  EXPECT_NE(output.find("farther from the input than --max-deviation 0.0001% after 0 repair rounds (worst: part "),
+            std::string::npos)
+      << output;
+  ASSERT_EQ(test::runCommand(exe() + common + "/loose' --max-deviation 0.5 2>&1", &output), 0) << output;
+  EXPECT_EQ(output.find("--max-deviation"), std::string::npos) << output;
+}
+
 TEST(Cli, CtrlCCancelsCleanlyWithoutOutput) {
   // A user interrupting a long run gets exit 130 and neither OUT nor a
   // half-written temporary directory.
