@@ -29,8 +29,11 @@
 
 #include <maxflow/graph.h>
 #include <tbb/parallel_for.h>
+#include <tbb/parallel_invoke.h>
+#include <tbb/task_arena.h>
 
 #include <algorithm>
+#include <deque>
 #include <limits>
 #include <cmath>
 #include <atomic>
@@ -118,7 +121,6 @@ struct AlphaExpansionSolver::Impl {
   SegmentationProblem problem;  // current constraints and lambda
   AlphaExpansionOptions options;
   std::vector<uint8_t> mask;    // FaceMaskBit per face
-  double K = 1.0;               // "infinity" inside the current cut: above any change of its finite part
   double eps = 0.0;             // finite energy changes below this are round-off
   bool initialized = false;
 
@@ -157,13 +159,47 @@ struct AlphaExpansionSolver::Impl {
   std::vector<int> windowFaces;  // the faces with window[f] set
   static constexpr int kLocalPasses = 3;
 
-  // Expansion scratch, reused by every expansion.
-  std::unique_ptr<FlowGraph> graph;
-  std::vector<int> nodeOf, nodeFace, varCount, auxOf, switched, forcedHard, touched;
-  std::vector<uint8_t> nodeNoSeam;
-  std::vector<char> x, mustKeep;
-  std::vector<int> pinStack;
-  std::vector<double> u0, u1;
+  // Expansion scratch, reused by every expansion; spare ones hold the
+  // expansions solved ahead on a second core (runExpansion).
+  struct Work {
+    std::unique_ptr<FlowGraph> graph;
+    std::vector<int> nodeOf, nodeFace, varCount, auxOf, switched, forcedHard, touched;
+    std::vector<uint8_t> nodeNoSeam;
+    std::vector<char> x, mustKeep;
+    std::vector<int> pinStack;
+    std::vector<double> u0, u1;
+    double K = 1.0;  // "infinity" inside this cut: above any change of its finite part
+    int n = 0;       // variables of the evaluated expansion
+    bool skipped = true;                // proven hopeless, not cut
+    int64_t dh = 0;                     // the cut's move: change of the hard count,
+    double ds = 0.0, dl = 0.0;          // of the seam cost and of the label costs,
+    int changed = 0;                    // and the faces it switches
+    int64_t runs = 0, nodes = 0, edges = 0;  // for stats, counted when the result is used
+
+    void allocate(int numLabels, int numFaces, int maxLabelSize) {
+      varCount.assign(numLabels, 0);
+      auxOf.assign(numLabels, -1);
+      switched.assign(numLabels, 0);
+      forcedHard.assign(numLabels, 0);
+      nodeOf.assign(numFaces, -1);
+      nodeFace.resize(maxLabelSize);
+      nodeNoSeam.resize(maxLabelSize);
+      x.resize(maxLabelSize);
+      mustKeep.assign(maxLabelSize, 0);
+    }
+  };
+  Work work;
+  std::vector<std::unique_ptr<Work>> spare;  // allocated on first use
+  struct Ahead {
+    int alpha = -1;
+    Work* w = nullptr;
+  };
+  std::deque<Ahead> ahead;       // expansions solved ahead, in cycle order, on the labeling of aheadVersion
+  uint64_t aheadVersion = 0;
+  uint64_t labelingVersion = 0;  // bumped by every change of what an expansion reads
+  int failStreak = 0;            // expansions cut in a row that did not improve
+  static constexpr int kAheadMax = 4;     // expansions solved ahead at most
+  static constexpr int kLookahead = 512;  // label-order positions searched for them
 
   Impl(std::shared_ptr<const LabelingModel> m, const AlphaExpansionOptions& o)
       : model(std::move(m)), problem(model->base), options(o), mask(model->faceMasks(problem.constraints)) {
@@ -174,18 +210,10 @@ struct AlphaExpansionSolver::Impl {
     blockBits.resize(nl);
     lastTried.assign(nl, -1);
     dropStamp.assign(nl, 0);
-    varCount.assign(nl, 0);
-    auxOf.assign(nl, -1);
-    switched.assign(nl, 0);
-    forcedHard.assign(nl, 0);
     blockHard.assign(model->numBlocks, 0);
     blockSeam.assign(model->numBlocks, 0.0);
     blockStamp.assign(model->numBlocks, 0);
-    nodeOf.assign(nf, -1);
-    nodeFace.resize(model->maxLabelSize);
-    nodeNoSeam.resize(model->maxLabelSize);
-    x.resize(model->maxLabelSize);
-    mustKeep.assign(model->maxLabelSize, 0);
+    work.allocate(nl, nf, model->maxLabelSize);
     disabled.assign(nl, 0);
     for (int l = 0; l < nl; ++l) stats.labelsDominated += !searched(l);
     updateScale();
@@ -195,10 +223,6 @@ struct AlphaExpansionSolver::Impl {
   /// False for a label the search leaves out: another one replaces it at no cost.
   bool searched(int l) const { return !options.skipDominated || model->dominated.empty() || !model->dominated[l]; }
   double cost(int l) const { return problem.lambda * model->labels[l].weight; }
-  /// The term of edge e in the cut: K if hard, its seam cost between la and lb, or 0.
-  double value(PairCost c, const SeamEdge& e, int la, int lb) const {
-    return c == kHard ? K : c == kSeam ? model->seamValue(e, la, lb) : 0.0;
-  }
   /// The finite part of e's term with la on e.f and lb on e.g.
   double seamOf(PairCost c, const SeamEdge& e, int la, int lb) const {
     return c == kSeam ? model->seamValue(e, la, lb) : 0.0;
@@ -206,10 +230,6 @@ struct AlphaExpansionSolver::Impl {
   /// seamOf() with face f's label lf first, whichever side of e it is on.
   double seamAt(PairCost c, const SeamEdge& e, int f, int lf, int lo) const {
     return e.f == f ? seamOf(c, e, lf, lo) : seamOf(c, e, lo, lf);
-  }
-  /// value() with face f's label lf first, whichever side of e it is on.
-  double valueAt(PairCost c, const SeamEdge& e, int f, int lf, int lo) const {
-    return e.f == f ? value(c, e, lf, lo) : value(c, e, lo, lf);
   }
   int other(const SeamEdge& e, int f) const { return e.f == f ? e.g : e.f; }
   /// Eq. 7 with face f's label and flag given first, whichever side of e it is on.
@@ -230,7 +250,8 @@ struct AlphaExpansionSolver::Impl {
     return model->seamCost == SeamCost::Length ? model->adjLength[k]
                                                : model->seamValue(model->edges[model->adjEdge[k]], lf, lo);
   }
-  double slotValue(int k, PairCost c, int lf, int lo) const { return c == kHard ? K : slotSeam(k, c, lf, lo); }
+  /// The term in a cut whose "infinity" is K.
+  double slotValue(int k, PairCost c, int lf, int lo, double K) const { return c == kHard ? K : slotSeam(k, c, lf, lo); }
   double slotMaxSeam(int k) const {
     return model->seamCost == SeamCost::Length ? model->adjLength[k] : model->maxSeamValue(model->edges[model->adjEdge[k]]);
   }
@@ -281,6 +302,7 @@ struct AlphaExpansionSolver::Impl {
 
   /// Recomputes everything derived from `labels` and `noSeam`; every label becomes dirty.
   void rebuild() {
+    ++labelingVersion;
     for (int l : std::vector<int>(used)) removeUsed(l);
     std::fill(count.begin(), count.end(), 0);
     for (int l = 0; l < numLabels(); ++l) std::fill(blockCount[l].begin(), blockCount[l].end(), 0);
@@ -418,6 +440,7 @@ struct AlphaExpansionSolver::Impl {
     mask = std::move(newMask);
     if (changed.empty()) return;
     ++stepIndex;
+    ++labelingVersion;
     std::vector<int> edges;
     for (const int f : changed)
       for (int k = model->adjOffset[f]; k < model->adjOffset[f + 1]; ++k) edges.push_back(model->adjEdge[k]);
@@ -488,13 +511,14 @@ struct AlphaExpansionSolver::Impl {
     clearQueue();
     if (windowFaces.empty()) return;
     std::vector<std::pair<int, int>> inWindow;  // (-faces in the window, label)
+    Work& w = work;  // expansion scratch, free between expansions; released below
     for (const int f : windowFaces) {
       const int l = labels[f];
-      if (varCount[l]++ == 0) touched.push_back(l);  // expansion scratch, released below
+      if (w.varCount[l]++ == 0) w.touched.push_back(l);
     }
-    for (const int l : touched) inWindow.emplace_back(-varCount[l], l);
-    for (const int l : touched) varCount[l] = 0;
-    touched.clear();
+    for (const int l : w.touched) inWindow.emplace_back(-w.varCount[l], l);
+    for (const int l : w.touched) w.varCount[l] = 0;
+    w.touched.clear();
     std::sort(inWindow.begin(), inWindow.end());
     for (const auto& [negCount, l] : inWindow) queued.push_back({l, true});
   }
@@ -562,26 +586,26 @@ struct AlphaExpansionSolver::Impl {
   /// variable as fineGain and pinKeepers do: an unused alpha must empty a
   /// label to pay its own cost (skull's MRF at 600 directions: a run took
   /// 80.5 s without this test, 47.8 s with it, same labeling).
-  double variableGain(int alpha, const NearCost& near, int n) {
+  double variableGain(Work& w, int alpha, const NearCost& near, int n) {
     if (near.hard > 0) return HUGE_VAL;
     double gain = near.seam - (count[alpha] == 0 ? cost(alpha) : 0.0);
     bool anyVanishing = false;
-    for (int b : touched) anyVanishing = anyVanishing || varCount[b] == count[b];
+    for (int b : w.touched) anyVanishing = anyVanishing || w.varCount[b] == count[b];
     if (!anyVanishing) return gain;
     for (int i = 0; i < n; ++i) {
-      const int f = nodeFace[i], b = labels[f];
-      if (varCount[b] != count[b] || forcedHard[b] > 0) continue;
+      const int f = w.nodeFace[i], b = labels[f];
+      if (w.varCount[b] != count[b] || w.forcedHard[b] > 0) continue;
       for (int k = model->adjOffset[f]; k < model->adjOffset[f + 1]; ++k) {
         const int g = model->adjFace[k];
-        if (nodeOf[g] < 0 && slotCost(k, f, alpha, nodeNoSeam[i], labels[g], noSeam[g]) == kHard) {
-          ++forcedHard[b];
+        if (w.nodeOf[g] < 0 && slotCost(k, f, alpha, w.nodeNoSeam[i], labels[g], noSeam[g]) == kHard) {
+          ++w.forcedHard[b];
           break;
         }
       }
     }
-    for (int b : touched) {
-      if (varCount[b] == count[b] && forcedHard[b] == 0) gain += cost(b);
-      forcedHard[b] = 0;  // fineGain counts them again
+    for (int b : w.touched) {
+      if (w.varCount[b] == count[b] && w.forcedHard[b] == 0) gain += cost(b);
+      w.forcedHard[b] = 0;  // fineGain counts them again
     }
     return gain;
   }
@@ -597,14 +621,14 @@ struct AlphaExpansionSolver::Impl {
   /// rather than one over the whole problem, keeps the capacities within a
   /// few orders of magnitude of the edge lengths: exact enough in doubles and
   /// fast for the max-flow.
-  double fineGain(int alpha, int n, bool* anyFixable) {
+  double fineGain(Work& w, int alpha, int n, bool* anyFixable) {
     int64_t fixable = 0;  // hard edges this move could make finite
     double seam = 0.0, touching = 0.0;
     for (int i = 0; i < n; ++i) {
-      const int f = nodeFace[i], b = labels[f];
-      const bool removable = varCount[b] == count[b];
+      const int f = w.nodeFace[i], b = labels[f];
+      const bool removable = w.varCount[b] == count[b];
       for (int k = model->adjOffset[f]; k < model->adjOffset[f + 1]; ++k) {
-        const int g = model->adjFace[k], j = nodeOf[g], lg = labels[g];
+        const int g = model->adjFace[k], j = w.nodeOf[g], lg = labels[g];
         if (j >= 0 && g < f) continue;  // counted from g
         touching += slotMaxSeam(k);
         const PairCost c = slotCost(k, f, b, noSeam[f], lg, noSeam[g]);
@@ -614,24 +638,24 @@ struct AlphaExpansionSolver::Impl {
           continue;
         }
         // g keeps its label: f's switch is the only change this edge sees.
-        const bool hardAfter = slotCost(k, f, alpha, nodeNoSeam[i], lg, noSeam[g]) == kHard;
+        const bool hardAfter = slotCost(k, f, alpha, w.nodeNoSeam[i], lg, noSeam[g]) == kHard;
         fixable += c == kHard && !hardAfter;
         if (c != kHard && hardAfter) {
-          mustKeep[i] = 1;  // see pinKeepers
-          if (removable) ++forcedHard[b];
+          w.mustKeep[i] = 1;  // see pinKeepers
+          if (removable) ++w.forcedHard[b];
         }
       }
     }
     // Removing label b switches all its faces, which adds forcedHard[b] hard
     // terms; with nothing to fix that move raises the hard count.
     double labelGain = 0.0, vanishing = 0.0;
-    for (int b : touched)
-      if (varCount[b] == count[b]) {
+    for (int b : w.touched)
+      if (w.varCount[b] == count[b]) {
         vanishing += cost(b);
-        if (fixable > 0 || forcedHard[b] == 0) labelGain += cost(b);
+        if (fixable > 0 || w.forcedHard[b] == 0) labelGain += cost(b);
       }
     const double alphaCost = count[alpha] == 0 ? cost(alpha) : 0.0;
-    K = 1.0 + 2.0 * (touching + vanishing + alphaCost);
+    w.K = 1.0 + 2.0 * (touching + vanishing + alphaCost);
     *anyFixable = fixable > 0;
     return fixable > 0 ? HUGE_VAL : seam + labelGain - alphaCost;
   }
@@ -644,39 +668,39 @@ struct AlphaExpansionSolver::Impl {
   /// g switching is hard (Eq. 4 / Eq. 7 forbid that seam). Those faces become
   /// constants; the cut then runs on the rest, typically a small fraction once
   /// the labeling is valid. Returns the new number of variables.
-  int pinKeepers(int alpha, int n) {
-    std::vector<int>& stack = pinStack;
+  int pinKeepers(Work& w, int alpha, int n) {
+    std::vector<int>& stack = w.pinStack;
     stack.clear();
     for (int i = 0; i < n; ++i)
-      if (mustKeep[i]) stack.push_back(i);
+      if (w.mustKeep[i]) stack.push_back(i);
     while (!stack.empty()) {
-      const int i = stack.back(), f = nodeFace[i];
+      const int i = stack.back(), f = w.nodeFace[i];
       stack.pop_back();
       for (int k = model->adjOffset[f]; k < model->adjOffset[f + 1]; ++k) {
-        const int g = model->adjFace[k], j = nodeOf[g];
-        if (j < 0 || mustKeep[j]) continue;
+        const int g = model->adjFace[k], j = w.nodeOf[g];
+        if (j < 0 || w.mustKeep[j]) continue;
         if (slotCost(k, f, labels[f], noSeam[f], labels[g], noSeam[g]) != kHard &&
-            slotCost(k, f, labels[f], noSeam[f], alpha, nodeNoSeam[j]) == kHard) {
-          mustKeep[j] = 1;
+            slotCost(k, f, labels[f], noSeam[f], alpha, w.nodeNoSeam[j]) == kHard) {
+          w.mustKeep[j] = 1;
           stack.push_back(j);
         }
       }
     }
     int m = 0;
     for (int i = 0; i < n; ++i) {
-      const int f = nodeFace[i];
-      if (mustKeep[i]) {
-        mustKeep[i] = 0;
-        nodeOf[f] = -1;
-        --varCount[labels[f]];
+      const int f = w.nodeFace[i];
+      if (w.mustKeep[i]) {
+        w.mustKeep[i] = 0;
+        w.nodeOf[f] = -1;
+        --w.varCount[labels[f]];
         continue;
       }
-      nodeOf[f] = m;
-      nodeFace[m] = f;
-      nodeNoSeam[m] = nodeNoSeam[i];
+      w.nodeOf[f] = m;
+      w.nodeFace[m] = f;
+      w.nodeNoSeam[m] = w.nodeNoSeam[i];
       ++m;
     }
-    for (int b : touched) forcedHard[b] = 0;
+    for (int b : w.touched) w.forcedHard[b] = 0;
     return m;
   }
 
@@ -684,34 +708,34 @@ struct AlphaExpansionSolver::Impl {
 
   /// The variables of the expansion: faces of L_alpha not labelled alpha that may take it.
   /// With `local`, only faces of the last edit's window (a restricted move: every face outside stays).
-  int collectVariables(int alpha, bool local) {
+  int collectVariables(Work& w, int alpha, bool local) {
     const ModelLabel& L = model->labels[alpha];
     int n = 0;
     for (int i = 0; i < L.size; ++i) {
       const int f = L.faces[i];
       if (labels[f] == alpha || !LabelingModel::entryAllowed(L.flags[i], mask[f])) continue;
       if (local && !window[f]) continue;
-      nodeOf[f] = n;
-      nodeFace[n] = f;
-      nodeNoSeam[n] = LabelingModel::entryNoSeam(L.flags[i], mask[f]);
+      w.nodeOf[f] = n;
+      w.nodeFace[n] = f;
+      w.nodeNoSeam[n] = LabelingModel::entryNoSeam(L.flags[i], mask[f]);
       ++n;
-      if (varCount[labels[f]]++ == 0) touched.push_back(labels[f]);
+      if (w.varCount[labels[f]]++ == 0) w.touched.push_back(labels[f]);
     }
     return n;
   }
 
-  void releaseVariables(int n) {
+  void releaseVariables(Work& w, int n) {
     for (int i = 0; i < n; ++i) {
-      nodeOf[nodeFace[i]] = -1;
-      mustKeep[i] = 0;
+      w.nodeOf[w.nodeFace[i]] = -1;
+      w.mustKeep[i] = 0;
     }
-    for (int b : touched) {
-      varCount[b] = 0;
-      auxOf[b] = -1;
-      switched[b] = 0;
-      forcedHard[b] = 0;
+    for (int b : w.touched) {
+      w.varCount[b] = 0;
+      w.auxOf[b] = -1;
+      w.switched[b] = 0;
+      w.forcedHard[b] = 0;
     }
-    touched.clear();
+    w.touched.clear();
   }
 
   /// Pairwise terms of variable i: unary where the neighbour is a constant,
@@ -722,37 +746,37 @@ struct AlphaExpansionSolver::Impl {
   /// the textbook A + (C-A) x_f + (D-C) x_g + (B+C-A-D)(1-x_f) x_g, this puts no
   /// t-links on edges inside a region (A = 0), whose K terms (Eq. 4 forbidding
   /// a split) would otherwise all flow through the source and sink.
-  void addPairwise(int alpha, int i) {
-    const int f = nodeFace[i], b = labels[f];
-    const bool sb = noSeam[f], sa = nodeNoSeam[i];
+  void addPairwise(Work& w, int alpha, int i) {
+    const int f = w.nodeFace[i], b = labels[f];
+    const bool sb = noSeam[f], sa = w.nodeNoSeam[i];
     for (int k = model->adjOffset[f]; k < model->adjOffset[f + 1]; ++k) {
-      const int g = model->adjFace[k], j = nodeOf[g], lg = labels[g];
+      const int g = model->adjFace[k], j = w.nodeOf[g], lg = labels[g];
       if (j < 0) {  // g keeps its label: unary terms of f
-        u0[i] += slotValue(k, slotCost(k, f, b, sb, lg, noSeam[g]), b, lg);
-        u1[i] += slotValue(k, slotCost(k, f, alpha, sa, lg, noSeam[g]), alpha, lg);
+        w.u0[i] += slotValue(k, slotCost(k, f, b, sb, lg, noSeam[g]), b, lg, w.K);
+        w.u1[i] += slotValue(k, slotCost(k, f, alpha, sa, lg, noSeam[g]), alpha, lg, w.K);
         continue;
       }
       if (g < f) continue;  // added from g
-      const double A = slotValue(k, slotCost(k, f, b, sb, lg, noSeam[g]), b, lg);
-      double B = slotValue(k, slotCost(k, f, b, sb, alpha, nodeNoSeam[j]), b, alpha);
-      double C = slotValue(k, slotCost(k, f, alpha, sa, lg, noSeam[g]), alpha, lg);
+      const double A = slotValue(k, slotCost(k, f, b, sb, lg, noSeam[g]), b, lg, w.K);
+      double B = slotValue(k, slotCost(k, f, b, sb, alpha, w.nodeNoSeam[j]), b, alpha, w.K);
+      double C = slotValue(k, slotCost(k, f, alpha, sa, lg, noSeam[g]), alpha, lg, w.K);
       if (A > 0.0 && B >= A) {
-        u0[i] += A;
+        w.u0[i] += A;
         B -= A;
       } else if (A > 0.0 && C >= A) {
-        u0[j] += A;
+        w.u0[j] += A;
         C -= A;
       } else if (A > 0.0) {
         // Only Eq. 18 has both below A (alpha's side cheaper than both
         // current ones): the textbook form; B + C - A = 2 (d_alpha.u)^2 |e| >= 0.
-        u1[i] += C - A;
-        u1[j] -= C;
+        w.u1[i] += C - A;
+        w.u1[j] -= C;
         B += C - A;
         C = 0.0;
       }
       if (B > 0.0 || C > 0.0) {
-        graph->add_edge(i, j, B, C);
-        ++stats.graphEdges;
+        w.graph->add_edge(i, j, B, C);
+        ++w.edges;
       }
     }
   }
@@ -764,120 +788,224 @@ struct AlphaExpansionSolver::Impl {
   /// the minimizer of the rest E, the best move is x* if x* != 0 and
   /// E(x*) + h < E(0), else none, since min over x != 0 of E(x) is E(x*)
   /// whenever x* != 0. acceptMove() adds h to the change and decides exactly.
-  void cut(int alpha, int n) {
+  void cut(Work& w, int alpha, int n) {
     int nodes = n;
-    for (int b : touched)
-      if (varCount[b] == count[b] && cost(b) > 0.0) auxOf[b] = nodes++;
-    if (!graph) graph = std::make_unique<FlowGraph>(model->maxLabelSize + 8, 2 * model->maxLabelSize + 8, throwGraphError);
-    graph->reset();
-    graph->add_node(nodes);
-    u0.assign(nodes, 0.0);
-    u1.assign(nodes, 0.0);
+    for (int b : w.touched)
+      if (w.varCount[b] == count[b] && cost(b) > 0.0) w.auxOf[b] = nodes++;
+    if (!w.graph) w.graph = std::make_unique<FlowGraph>(model->maxLabelSize + 8, 2 * model->maxLabelSize + 8, throwGraphError);
+    w.graph->reset();
+    w.graph->add_node(nodes);
+    w.u0.assign(nodes, 0.0);
+    w.u1.assign(nodes, 0.0);
     for (int i = 0; i < n; ++i) {
-      addPairwise(alpha, i);
-      const int b = labels[nodeFace[i]];
+      addPairwise(w, alpha, i);
+      const int b = labels[w.nodeFace[i]];
       // Label b vanishes only if all its faces switch: -h y + sum_p h y (1 - x_p), y = 1 <=> vanished.
-      if (auxOf[b] >= 0) {
-        graph->add_edge(i, auxOf[b], cost(b), 0.0);
-        ++stats.graphEdges;
+      if (w.auxOf[b] >= 0) {
+        w.graph->add_edge(i, w.auxOf[b], cost(b), 0.0);
+        ++w.edges;
       }
     }
-    for (int b : touched)
-      if (auxOf[b] >= 0) u1[auxOf[b]] -= cost(b);
+    for (int b : w.touched)
+      if (w.auxOf[b] >= 0) w.u1[w.auxOf[b]] -= cost(b);
     for (int i = 0; i < nodes; ++i) {
-      const double m = std::min(u0[i], u1[i]);
-      graph->add_tweights(i, u1[i] - m, u0[i] - m);  // source side = keep (pays u0), sink side = alpha (pays u1)
+      const double m = std::min(w.u0[i], w.u1[i]);
+      w.graph->add_tweights(i, w.u1[i] - m, w.u0[i] - m);  // source side = keep (pays w.u0), sink side = alpha (pays w.u1)
     }
-    graph->maxflow();
-    for (int i = 0; i < n; ++i) x[i] = graph->what_segment(i) == FlowGraph::SINK;
-    ++stats.expansionsRun;
-    stats.graphNodes += nodes;
+    w.graph->maxflow();
+    for (int i = 0; i < n; ++i) w.x[i] = w.graph->what_segment(i) == FlowGraph::SINK;
+    ++w.runs;
+    w.nodes += nodes;
   }
 
   /// Calls visit(e, old, new, old seam cost, new seam cost) once for every edge touching a switching face.
   template <class Visit>
-  void forEachChangedEdge(int alpha, int n, Visit&& visit) const {
+  void forEachChangedEdge(const Work& w, int alpha, int n, Visit&& visit) const {
     for (int i = 0; i < n; ++i) {
-      if (!x[i]) continue;
-      const int f = nodeFace[i];
+      if (!w.x[i]) continue;
+      const int f = w.nodeFace[i];
       for (int k = model->adjOffset[f]; k < model->adjOffset[f + 1]; ++k) {
         const SeamEdge& e = model->edges[model->adjEdge[k]];
-        const int g = other(e, f), j = nodeOf[g];
-        const bool gSwitches = j >= 0 && x[j];
+        const int g = other(e, f), j = w.nodeOf[g];
+        const bool gSwitches = j >= 0 && w.x[j];
         if (gSwitches && g < f) continue;
         const int lg = gSwitches ? alpha : labels[g];
         const PairCost before = costAt(e, f, labels[f], noSeam[f], labels[g], noSeam[g]);
-        const PairCost after = costAt(e, f, alpha, nodeNoSeam[i], lg, gSwitches ? nodeNoSeam[j] : noSeam[g]);
+        const PairCost after = costAt(e, f, alpha, w.nodeNoSeam[i], lg, gSwitches ? w.nodeNoSeam[j] : noSeam[g]);
         visit(e, before, after, seamAt(before, e, f, labels[f], labels[g]), seamAt(after, e, f, alpha, lg));
       }
     }
   }
 
-  /// Exact energy change of the cut's move; applies it if the energy strictly falls.
-  int acceptMove(int alpha, int n) {
-    int64_t dh = 0;
-    double ds = 0.0, dl = 0.0;
-    int changed = 0;
-    forEachChangedEdge(alpha, n, [&](const SeamEdge&, PairCost before, PairCost after, double sb, double sa) {
-      dh += (after == kHard) - (before == kHard);
-      ds += sa - sb;
+  /// Exact energy change of the cut's move, into w. Reads the labeling only,
+  /// so that it can run beside another expansion.
+  void evaluateMove(Work& w, int alpha, int n) {
+    w.dh = 0;
+    w.ds = w.dl = 0.0;
+    w.changed = 0;
+    forEachChangedEdge(w, alpha, n, [&](const SeamEdge&, PairCost before, PairCost after, double sb, double sa) {
+      w.dh += (after == kHard) - (before == kHard);
+      w.ds += sa - sb;
     });
     for (int i = 0; i < n; ++i)
-      if (x[i]) {
-        ++changed;
-        ++switched[labels[nodeFace[i]]];
+      if (w.x[i]) {
+        ++w.changed;
+        ++w.switched[labels[w.nodeFace[i]]];
       }
-    for (int b : touched)
-      if (switched[b] == count[b]) dl -= cost(b);
-    if (changed > 0 && count[alpha] == 0) dl += cost(alpha);
-    if (changed == 0 || !(dh < 0 || (dh == 0 && ds + dl < -eps))) return 0;
-    forEachChangedEdge(alpha, n, [&](const SeamEdge& e, PairCost before, PairCost after, double sb, double sa) {
+    for (int b : w.touched)
+      if (w.switched[b] == count[b]) w.dl -= cost(b);
+    if (w.changed > 0 && count[alpha] == 0) w.dl += cost(alpha);
+  }
+
+  /// True if the evaluated move strictly lowers the energy.
+  bool improving(const Work& w) const {
+    return !w.skipped && w.changed > 0 && (w.dh < 0 || (w.dh == 0 && w.ds + w.dl < -eps));
+  }
+
+  /// Applies the evaluated move of w to the labeling.
+  void applyMove(Work& w, int alpha) {
+    const int n = w.n;
+    forEachChangedEdge(w, alpha, n, [&](const SeamEdge& e, PairCost before, PairCost after, double sb, double sa) {
       if (before != after || sb != sa) addBlockCost(e, (after == kHard) - (before == kHard), sa - sb);
     });
     for (int i = 0; i < n; ++i) {
-      if (!x[i]) continue;
-      const int f = nodeFace[i];
+      if (!w.x[i]) continue;
+      const int f = w.nodeFace[i];
       removeFromLabel(f, labels[f]);
       addToLabel(f, alpha);
       labels[f] = alpha;
-      noSeam[f] = nodeNoSeam[i];
+      noSeam[f] = w.nodeNoSeam[i];
       blockStamp[model->faceBlock[f]] = stepIndex;
       for (int k = model->adjOffset[f]; k < model->adjOffset[f + 1]; ++k)
         blockStamp[model->faceBlock[other(model->edges[model->adjEdge[k]], f)]] = stepIndex;
     }
-    energy.hard += dh;
-    energy.seam += ds;
-    energy.labelCost += dl;
+    energy.hard += w.dh;
+    energy.seam += w.ds;
+    energy.labelCost += w.dl;
     ++stats.improvements;
-    return changed;
+    ++labelingVersion;
   }
 
-  /// Expansion on alpha (restricted to the window if `local`); returns the
-  /// faces that switched (0 if rejected or skipped). The gain bounds hold for
-  /// a restricted move too: it is one of alpha's moves.
-  int expand(int alpha, const NearCost& near, bool* skipped, bool local = false) {
-    int n = collectVariables(alpha, local);
-    int changed = 0;
-    *skipped = true;
-    if (n > 0 && !(options.skipHopeless && variableGain(alpha, near, n) <= eps)) {
-      bool fixable = false;
-      double gain = fineGain(alpha, n, &fixable);
-      if (!fixable && options.reduceGraph) {
-        n = pinKeepers(alpha, n);
-        gain = n > 0 ? fineGain(alpha, n, &fixable) : 0.0;
-      }
-      if (n > 0 && !(gain <= eps && options.skipHopeless)) {
-        *skipped = false;
-        cut(alpha, n);
-        changed = acceptMove(alpha, n);
-      }
+  /// Solves the expansion on alpha (restricted to the window if `local`) into
+  /// w without changing the labeling: the variables, the gain bounds (they
+  /// hold for a restricted move too: it is one of alpha's moves), the graph
+  /// reduction, the cut and the move's energy change.
+  void evaluate(Work& w, int alpha, const NearCost& near, bool local) {
+    w.n = collectVariables(w, alpha, local);
+    w.skipped = true;
+    w.changed = 0;
+    if (w.n == 0 || (options.skipHopeless && variableGain(w, alpha, near, w.n) <= eps)) return;
+    bool fixable = false;
+    double gain = fineGain(w, alpha, w.n, &fixable);
+    if (!fixable && options.reduceGraph) {
+      w.n = pinKeepers(w, alpha, w.n);
+      gain = w.n > 0 ? fineGain(w, alpha, w.n, &fixable) : 0.0;
     }
-    releaseVariables(n);
+    if (w.n == 0 || (gain <= eps && options.skipHopeless)) return;
+    w.skipped = false;
+    cut(w, alpha, w.n);
+    evaluateMove(w, alpha, w.n);
+  }
+
+  /// Uses an evaluated expansion: counts it, applies it if it lowers the
+  /// energy, frees the scratch. Returns the faces that switched.
+  int commit(Work& w, int alpha) {
+    stats.expansionsRun += w.runs;
+    stats.graphNodes += w.nodes;
+    stats.graphEdges += w.edges;
+    w.runs = w.nodes = w.edges = 0;
+    const bool apply = improving(w);
+    if (apply) applyMove(w, alpha);
+    releaseVariables(w, w.n);
+    return apply ? w.changed : 0;
+  }
+
+  /// Forgets the expansions solved ahead (the labeling changed, or another label came first).
+  void dropAhead() {
+    for (const Ahead& a : ahead) {
+      a.w->runs = a.w->nodes = a.w->edges = 0;  // never used: not counted
+      releaseVariables(*a.w, a.w->n);
+    }
+    ahead.clear();
+  }
+
+  /// The labels the cycle will expand after alpha, in order, if alpha's
+  /// expansion and theirs fail (the skip tests give the same answers then:
+  /// nothing changes in between), searched from label-order position
+  /// `from`. None unless the last two expansions cut failed (after the first
+  /// cycle nearly all do; while many succeed the work ahead is mostly thrown
+  /// away) and this arena has a second thread (segmentRestarts runs each
+  /// restart in an arena of one).
+  std::vector<int> aheadCandidates(int alpha, int from) const {
+    std::vector<int> next;
+    if (failStreak < 2 || tbb::this_task_arena::max_concurrency() < 2) return next;
+    const int nl = numLabels();
+    for (int k = 0; k < std::min(nl, kLookahead) && static_cast<int>(next.size()) < kAheadMax; ++k) {
+      const int beta = order[(from + k) % nl];
+      if (beta == alpha || disabled[beta] || !searched(beta)) continue;
+      if (options.skipHopeless && (!dirty(beta) || coarseGain(beta, nearCost(beta)) <= eps)) continue;
+      next.push_back(beta);
+    }
+    return next;
+  }
+
+  /// Solves alpha's expansion into `work` and, on a second core meanwhile,
+  /// the expansions of `next` in order into spare scratch: they stop at the
+  /// first that improves (the labeling after it is another one) or once
+  /// alpha is solved. Most expansions end at a gain bound in a few
+  /// milliseconds while some need a cut ten times longer, so a chain, not a
+  /// single partner, keeps the second core busy.
+  void solveWithAhead(int alpha, const NearCost& near, const std::vector<int>& next) {
+    while (spare.size() < next.size()) {
+      spare.push_back(std::make_unique<Work>());
+      spare.back()->allocate(numLabels(), model->numFaces, model->maxLabelSize);
+    }
+    std::atomic<bool> alphaDone{false};
+    size_t solved = 0;
+    tbb::parallel_invoke(
+        [&] {
+          evaluate(work, alpha, near, false);
+          alphaDone = true;
+        },
+        [&] {
+          for (size_t i = 0; i < next.size() && !(i > 0 && alphaDone); ++i) {
+            evaluate(*spare[i], next[i], nearCost(next[i]), false);
+            solved = i + 1;
+            if (improving(*spare[i])) break;
+          }
+        });
+    for (size_t i = 0; i < solved; ++i) ahead.push_back({next[i], spare[i].get()});
+    aheadVersion = labelingVersion;
+  }
+
+  /// Expansion on alpha; returns the faces that switched (0 if rejected or
+  /// skipped). A step of the cycle (`from` >= 0: the label-order position
+  /// after alpha) also solves the next labels' expansions on a second core,
+  /// on the same labeling; when alpha fails, as nearly all do after the
+  /// first cycle, the labeling is unchanged and those results are exactly
+  /// what solving them in turn gives. The moves taken, and so every result,
+  /// are those of one expansion at a time.
+  int runExpansion(int alpha, const NearCost& near, bool local, int from, bool* skipped) {
+    Work* w = &work;
+    if (!local && !ahead.empty() && ahead.front().alpha == alpha && aheadVersion == labelingVersion) {
+      w = ahead.front().w;
+      ahead.pop_front();
+    } else {
+      dropAhead();
+      const std::vector<int> next = local || from < 0 ? std::vector<int>{} : aheadCandidates(alpha, from);
+      if (next.empty()) evaluate(work, alpha, near, local);
+      else solveWithAhead(alpha, near, next);
+    }
+    const int changed = commit(*w, alpha);
+    *skipped = w->skipped;
+    if (!w->skipped) failStreak = changed > 0 ? 0 : failStreak + 1;
+    if (changed > 0) dropAhead();
     return changed;
   }
 
   /// The expansion on alpha unless it is disabled or proven unable to lower the energy.
-  void tryExpansion(int alpha, ExpansionStep& r) {
+  /// `from`: see runExpansion (-1 outside the cycle: label-removal trials, queued moves).
+  void tryExpansion(int alpha, ExpansionStep& r, int from = -1) {
     r.label = alpha;
     ++stepIndex;
     if (disabled[alpha]) {
@@ -892,7 +1020,7 @@ struct AlphaExpansionSolver::Impl {
       r.skipped = true;
       ++stats.skippedBound;
     } else {
-      r.changedFaces = expand(alpha, near, &r.skipped);
+      r.changedFaces = runExpansion(alpha, near, false, from, &r.skipped);
       r.improved = r.changedFaces > 0;
       if (r.skipped) ++stats.skippedBound;
     }
@@ -911,7 +1039,7 @@ struct AlphaExpansionSolver::Impl {
     const NearCost near = nearCost(alpha);
     if (options.skipHopeless && coarseGain(alpha, near) <= eps) return;
     ++stats.localExpansions;
-    r.changedFaces = expand(alpha, near, &r.skipped, true);
+    r.changedFaces = runExpansion(alpha, near, true, -1, &r.skipped);
     r.improved = r.changedFaces > 0;
   }
 
@@ -945,7 +1073,7 @@ struct AlphaExpansionSolver::Impl {
       return r;
     }
     const int alpha = order[pos];
-    tryExpansion(alpha, r);
+    tryExpansion(alpha, r, (pos + 1) % nl);
     sinceImprovement = r.improved ? 0 : sinceImprovement + 1;
     if (++pos == nl) {
       pos = 0;
@@ -985,6 +1113,7 @@ struct AlphaExpansionSolver::Impl {
   void moveFace(int f, int l) {
     const int old = labels[f];
     if (old == l) return;
+    ++labelingVersion;
     const ModelLabel& L = model->labels[l];
     const bool s = LabelingModel::entryNoSeam(L.flags[entryOf(L, f)], mask[f]);
     for (int k = model->adjOffset[f]; k < model->adjOffset[f + 1]; ++k) {
@@ -1278,11 +1407,16 @@ std::vector<SegmentResult> segmentRestarts(const std::shared_ptr<const AlphaExpa
   const auto work = [&] {
     for (int r; (r = next++) < restarts;) {
       try {
-        AlphaExpansionSolver solver(model, options.expansion);
-        const StartLabeling start = r % 2 == 0 ? StartLabeling::kSeamFreeFirst : StartLabeling::kFirstInOrder;
-        solver.initializeRandom(splitmix64(options.seed + splitmix64(static_cast<uint64_t>(r) + 1)), start);
-        solver.run(runProgress);
-        results[r] = {solver.labels(), solver.energy(), r, solver.stats()};
+        // With restarts on every core, each runs in an arena of one thread:
+        // no expansions solved ahead (runExpansion), no nested parallel loops.
+        tbb::task_arena arena(threads > 1 ? 1 : tbb::task_arena::automatic);
+        arena.execute([&] {
+          AlphaExpansionSolver solver(model, options.expansion);
+          const StartLabeling start = r % 2 == 0 ? StartLabeling::kSeamFreeFirst : StartLabeling::kFirstInOrder;
+          solver.initializeRandom(splitmix64(options.seed + splitmix64(static_cast<uint64_t>(r) + 1)), start);
+          solver.run(runProgress);
+          results[r] = {solver.labels(), solver.energy(), r, solver.stats()};
+        });
       } catch (...) {
         errors[r] = std::current_exception();
       }

@@ -11,6 +11,7 @@
 #include "bench/reference_alpha_expansion.cpp"  // uses its internal expansionMove
 
 #include <gtest/gtest.h>
+#include <tbb/task_arena.h>
 
 #include <chrono>
 #include <cmath>
@@ -436,6 +437,29 @@ TEST(AlphaExpansion, DeterministicForAnyThreadCount) {
   EXPECT_EQ(one.bestRestart, three.bestRestart);
   EXPECT_EQ(one.energy.hard, three.energy.hard);
   EXPECT_EQ(one.energy.finite(), three.energy.finite());
+}
+
+TEST(AlphaExpansion, SolvingTheNextExpansionAheadChangesNothing) {
+  // With a second core the solver solves the next label's expansion beside
+  // the current one (used when the current one fails); in an arena of one
+  // thread it does not. Same moves, so the same labels, energy and counts.
+  for (int seed = 1; seed <= 4; ++seed) {
+    Scene s = randomScene(seed + 60, 30);
+    SegmentationProblem p = s.problem(seed % 2 ? 0.3 : 1000.0, seed % 3 != 0);
+    if (seed > 2) p.constraints = randomConstraints(s, seed);
+    AlphaExpansionSolver ahead(p), alone(p);
+    ahead.initializeRandom(seed);
+    alone.initializeRandom(seed);
+    ahead.run();
+    tbb::task_arena one(1);
+    one.execute([&] { alone.run(); });
+    EXPECT_EQ(ahead.labels(), alone.labels()) << "seed " << seed;
+    EXPECT_EQ(ahead.energy().hard, alone.energy().hard);
+    EXPECT_EQ(ahead.energy().finite(), alone.energy().finite());
+    EXPECT_EQ(ahead.stats().expansionsRun, alone.stats().expansionsRun);
+    EXPECT_EQ(ahead.stats().improvements, alone.stats().improvements);
+    EXPECT_EQ(ahead.stats().graphNodes, alone.stats().graphNodes);
+  }
 }
 
 TEST(AlphaExpansion, SetLambdaContinuesFromTheLabeling) {
