@@ -199,9 +199,11 @@ void EditorApp::pullSnapshot() {
   // worker publishes every 30 ms; on a GPU the cost is ~1 ms and every
   // snapshot is taken.
   // Until an edit's first answer is on screen, every snapshot is taken: that
-  // answer is what the user waits for.
+  // answer is what the user waits for. Not for long: an edit that changes
+  // nothing would otherwise redraw on every snapshot until the search settles.
   const auto now = Clock::now();
-  const bool awaitingAnswer = pendingEdit_ && !pendingEdit_->changed;
+  const bool awaitingAnswer =
+      pendingEdit_ && !pendingEdit_->changed && now - pendingEdit_->start < std::chrono::seconds(2);
   if (!awaitingAnswer && now - lastPull_ < 4 * lastRedrawCost_) return;
   lastPull_ = now;
   std::shared_ptr<const Snapshot> snap = worker_.latest();
