@@ -614,7 +614,7 @@ struct AlphaExpansionSolver::Impl {
   /// faces are variables and whose removal adds no hard term (a face of it
   /// next to a constant face with which alpha is forbidden), and infinite
   /// only if a hard edge could become finite (both faces variables, or the
-  /// variable's switch clears it). Also sets K for the cut: larger than any change of
+  /// variable's switch clears it). Also sets the cut's w.K: larger than any change of
   /// the finite part this move can make (all touching edges become seams or
   /// stop being seams, the vanishing labels and alpha's cost), so that one
   /// hard term outweighs it, as in Energy::operator<. A K local to the move,
@@ -787,7 +787,7 @@ struct AlphaExpansionSolver::Impl {
   /// would be a hub joined to every variable, slow for the max-flow): with x*
   /// the minimizer of the rest E, the best move is x* if x* != 0 and
   /// E(x*) + h < E(0), else none, since min over x != 0 of E(x) is E(x*)
-  /// whenever x* != 0. acceptMove() adds h to the change and decides exactly.
+  /// whenever x* != 0. evaluateMove() adds h to the change and improving() decides exactly.
   void cut(Work& w, int alpha, int n) {
     int nodes = n;
     for (int b : w.touched)
