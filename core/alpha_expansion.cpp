@@ -197,7 +197,6 @@ struct AlphaExpansionSolver::Impl {
   std::deque<Ahead> ahead;       // expansions solved ahead, in cycle order, on the labeling of aheadVersion
   uint64_t aheadVersion = 0;
   uint64_t labelingVersion = 0;  // bumped by every change of what an expansion reads
-  int failStreak = 0;            // expansions cut in a row that did not improve
   static constexpr int kAheadMax = 4;     // expansions solved ahead at most
   static constexpr int kLookahead = 512;  // label-order positions searched for them
 
@@ -932,13 +931,14 @@ struct AlphaExpansionSolver::Impl {
   /// The labels the cycle will expand after alpha, in order, if alpha's
   /// expansion and theirs fail (the skip tests give the same answers then:
   /// nothing changes in between), searched from label-order position
-  /// `from`. None unless the last two expansions cut failed (after the first
-  /// cycle nearly all do; while many succeed the work ahead is mostly thrown
-  /// away) and this arena has a second thread (segmentRestarts runs each
-  /// restart in an arena of one).
+  /// `from`. None unless this arena has a second thread (segmentRestarts
+  /// runs each restart in an arena of one). Always, not only after failures:
+  /// work ahead that an improving move throws away costs only the second
+  /// core (skull 100k: 6.6-6.8 s when it waited for two failed cuts in a
+  /// row, 6.0-6.1 s without waiting, in one session).
   std::vector<int> aheadCandidates(int alpha, int from) const {
     std::vector<int> next;
-    if (failStreak < 2 || tbb::this_task_arena::max_concurrency() < 2) return next;
+    if (tbb::this_task_arena::max_concurrency() < 2) return next;
     const int nl = numLabels();
     for (int k = 0; k < std::min(nl, kLookahead) && static_cast<int>(next.size()) < kAheadMax; ++k) {
       const int beta = order[(from + k) % nl];
@@ -998,7 +998,6 @@ struct AlphaExpansionSolver::Impl {
     }
     const int changed = commit(*w, alpha);
     *skipped = w->skipped;
-    if (!w->skipped) failStreak = changed > 0 ? 0 : failStreak + 1;
     if (changed > 0) dropAhead();
     return changed;
   }
