@@ -501,8 +501,8 @@ TEST(AlphaExpansion, ConstraintEditSettlesLocallyThenToALocalMinimum) {
   // A brush stroke: no-seam painted across a seam of a converged labeling.
   // setConstraints keeps the labels whose sets do not reach the stroke clean
   // and queues moves restricted to a window around it. They should remove the
-  // new hard terms (in two of these four scenes they do; the other two need a
-  // label not in use there, or cannot be met), and the run that follows must
+  // new hard terms (in three of these four scenes they do; the fourth needs
+  // a label not in use there, or cannot be met), and the run that follows must
   // still end where no full expansion of any label (the whole-mesh reference
   // move) lowers the energy.
   // Without the local moves (window 0) the run alone must find the stroke:
