@@ -272,6 +272,17 @@ struct AlphaExpansionSolver::Impl {
     }
   }
 
+  /// Adds (sign +1) or takes out (-1) edge e's current term: block sums and energy.
+  void accountEdge(const SeamEdge& e, int sign) {
+    const PairCost c = currentCost(e);
+    if (c == kSame) return;
+    const int64_t hard = sign * int64_t(c == kHard);
+    const double seam = sign * seamOf(c, e, labels[e.f], labels[e.g]);
+    addBlockCost(e, hard, seam);
+    energy.hard += hard;
+    energy.seam += seam;
+  }
+
   void addUsed(int l) {
     usedPos[l] = static_cast<int>(used.size());
     used.push_back(l);
@@ -309,11 +320,8 @@ struct AlphaExpansionSolver::Impl {
     for (int f = 0; f < model->numFaces; ++f) addToLabel(f, labels[f]);
     std::fill(blockHard.begin(), blockHard.end(), 0);
     std::fill(blockSeam.begin(), blockSeam.end(), 0.0);
-    for (const SeamEdge& e : model->edges) {
-      const PairCost c = currentCost(e);
-      if (c != kSame) addBlockCost(e, c == kHard, seamOf(c, e, labels[e.f], labels[e.g]));
-    }
-    refreshEnergy();
+    for (const SeamEdge& e : model->edges) accountEdge(e, +1);
+    refreshEnergy();  // the same totals, summed afresh
     std::fill(lastTried.begin(), lastTried.end(), -1);
     sinceImprovement = 0;
   }
@@ -445,18 +453,7 @@ struct AlphaExpansionSolver::Impl {
       for (int k = model->adjOffset[f]; k < model->adjOffset[f + 1]; ++k) edges.push_back(model->adjEdge[k]);
     std::sort(edges.begin(), edges.end());
     edges.erase(std::unique(edges.begin(), edges.end()), edges.end());
-    const auto account = [&](int sign) {
-      for (const int id : edges) {
-        const SeamEdge& e = model->edges[id];
-        const PairCost c = currentCost(e);
-        if (c == kSame) continue;
-        const double seam = seamOf(c, e, labels[e.f], labels[e.g]);
-        addBlockCost(e, sign * int64_t(c == kHard), sign * seam);
-        energy.hard += sign * int64_t(c == kHard);
-        energy.seam += sign * seam;
-      }
-    };
-    account(-1);
+    for (const int id : edges) accountEdge(model->edges[id], -1);
     for (const int f : changed) {
       if (newLabels[f] != labels[f]) {
         removeFromLabel(f, labels[f]);  // drop stamp
@@ -469,7 +466,7 @@ struct AlphaExpansionSolver::Impl {
       for (int k = model->adjOffset[f]; k < model->adjOffset[f + 1]; ++k)
         blockStamp[model->faceBlock[model->adjFace[k]]] = stepIndex;
     }
-    account(+1);
+    for (const int id : edges) accountEdge(model->edges[id], +1);
     energy.labelCost = 0.0;
     for (const int l : used) energy.labelCost += cost(l);
     sinceImprovement = 0;
