@@ -95,7 +95,8 @@ class EditorApp : public ScriptHost {
   void trackEditLatency(const Snapshot& snap);
 
   /// Response to one constraint edit (stroke, undo, redo), for the frame
-  /// log: time until the shown labeling first changes and until the worker
+  /// log: time until a frame showing a changed labeling is presented (the
+  /// edit's start to the end of that frame's swap) and until the worker
   /// has converged for the edited problem (the deliverable "stroke ->
   /// updated labeling latency").
   struct PendingEdit {
@@ -118,10 +119,10 @@ class EditorApp : public ScriptHost {
   uint64_t shownGeneration_ = 0;
   float glMilliseconds_ = 0.0f;
   Clock::time_point lastPull_{};  ///< when the last snapshot was taken
-  Clock::duration lastRedrawCost_{};  ///< GL time of the last scene redraw  ///< GL submission + present of the last frame (llvmpipe rasterizes here)
   double lastX_ = 0, lastY_ = 0;
   bool dragging_ = false;
   std::optional<PendingEdit> pendingEdit_;
+  std::optional<Clock::time_point> answerToShow_;  ///< start of the edit whose first answer the next frame shows
   std::vector<float> firstChangeMs_, convergedMs_;
 };
 
@@ -204,7 +205,7 @@ void EditorApp::pullSnapshot() {
   const auto now = Clock::now();
   const bool awaitingAnswer =
       pendingEdit_ && !pendingEdit_->changed && now - pendingEdit_->start < std::chrono::seconds(2);
-  if (!awaitingAnswer && now - lastPull_ < 4 * lastRedrawCost_) return;
+  if (!awaitingAnswer && now - lastPull_ < 4 * sceneView_.fullRedrawCost()) return;
   lastPull_ = now;
   std::shared_ptr<const Snapshot> snap = worker_.latest();
   shownGeneration_ = snap->generation;
@@ -221,14 +222,13 @@ void EditorApp::pullSnapshot() {
 
 void EditorApp::trackEditLatency(const Snapshot& snap) {
   if (!pendingEdit_ || snap.constraintsVersion != pendingEdit_->constraintsVersion) return;
-  const float ms = std::chrono::duration<float, std::milli>(Clock::now() - pendingEdit_->start).count();
   const Snapshot* before = pendingEdit_->before.get();
   if (!pendingEdit_->changed && before && snap.labels != before->labels) {
     pendingEdit_->changed = true;
-    firstChangeMs_.push_back(ms);
+    answerToShow_ = pendingEdit_->start;  // timed when the frame showing it is presented
   }
   if (snap.converged) {
-    convergedMs_.push_back(ms);
+    convergedMs_.push_back(std::chrono::duration<float, std::milli>(Clock::now() - pendingEdit_->start).count());
     pendingEdit_.reset();
   }
 }
@@ -343,7 +343,6 @@ void EditorApp::drawFrame() {
   const bool redrawn =
       sceneView_.draw(renderer_, scene_, state_.camera, viewportX(), window_.width() - viewportX(), window_.height());
   const auto t2 = Clock::now();
-  if (redrawn) lastRedrawCost_ = t2 - t1;
   imguiRenderer_->render(ImGui::GetDrawData(), window_.width(), window_.height());
   const auto t3 = Clock::now();
   window_.swapBuffers();
@@ -370,6 +369,10 @@ int EditorApp::run(const std::string& frameLog) {
     }
     handleRequests();
     drawFrame();
+    if (answerToShow_) {
+      firstChangeMs_.push_back(std::chrono::duration<float, std::milli>(Clock::now() - *answerToShow_).count());
+      answerToShow_.reset();
+    }
     const float ms = std::chrono::duration<float, std::milli>(Clock::now() - t0).count();
     state_.frames.add(ms);
     frameTimes.push_back(ms);

@@ -21,25 +21,24 @@ void pushParts(std::vector<double>& k, const std::vector<ScenePart>& parts) {
   }
 }
 
+std::vector<double> cameraKey(const Camera& camera) {
+  const Vec3& t = camera.target;
+  const Eigen::Quaterniond& q = camera.orientation;
+  return {t.x(), t.y(), t.z(), camera.distance, q.w(), q.x(), q.y(), q.z(), camera.fovYDegrees, camera.sceneRadius};
+}
+
 }  // namespace
 
 std::vector<double> sceneKey(const Scene& scene, const Camera& camera, int width, int height) {
   std::vector<double> k = {double(width), double(height)};
-  push(k, camera.target);
-  const Eigen::Quaterniond& q = camera.orientation;
-  k.insert(k.end(), {camera.distance, q.w(), q.x(), q.y(), q.z(), camera.fovYDegrees, camera.sceneRadius});
+  const std::vector<double> c = cameraKey(camera);
+  k.insert(k.end(), c.begin(), c.end());
   const ViewSettings& v = scene.view;
   k.insert(k.end(), {double(v.flatShading), double(v.wireframe), double(v.seams), double(v.arrows),
                      double(v.overlays), double(v.violations), double(v.heatMap), v.heatMax, double(v.showDeformed),
                      v.explode, double(v.selectedPart), v.background.x(), v.background.y(), v.background.z()});
   k.push_back(v.buildVolume.has_value());
   if (v.buildVolume) push(k, *v.buildVolume);
-  k.push_back(v.brush.has_value());
-  if (v.brush) {
-    push(k, v.brush->center);
-    push(k, v.brush->normal);
-    k.insert(k.end(), {v.brush->radius, double(v.brush->erase)});
-  }
   pushLayer(k, scene.original);
   pushLayer(k, scene.deformed);
   pushParts(k, scene.parts);
@@ -55,11 +54,15 @@ bool CachedSceneView::draw(Renderer& renderer, const Scene& scene, const Camera&
     key_.clear();
   }
   std::vector<double> key = sceneKey(scene, camera, width, height);
-  const bool redraw = key != key_;
+  std::vector<double> cameraNow = cameraKey(camera);
+  const bool redraw = key != key_ || preview_;
+  const auto start = std::chrono::steady_clock::now();
   if (redraw) {
+    const bool moving = !key_.empty() && cameraNow != cameraKey_ && fullCost_ >= slowRedraw_;
     target_->bind();
-    renderer.draw(scene, camera, 0, 0, width, height);
+    preview_ = renderer.drawScene(scene, camera, 0, 0, width, height, moving);
     key_ = std::move(key);
+    cameraKey_ = std::move(cameraNow);
   }
   // The window outside the viewport (behind the panel) shows the background.
   gl_.BindFramebuffer(GL_FRAMEBUFFER, 0);
@@ -70,6 +73,11 @@ bool CachedSceneView::draw(Renderer& renderer, const Scene& scene, const Camera&
   gl_.BindFramebuffer(GL_DRAW_FRAMEBUFFER, 0);
   gl_.BlitFramebuffer(0, 0, width, height, x, 0, x + width, height, GL_COLOR_BUFFER_BIT, GL_NEAREST);
   gl_.BindFramebuffer(GL_FRAMEBUFFER, 0);
+  // The cursor follows the mouse every frame; over the copy it costs 48 lines.
+  // The drawing's own time (llvmpipe sets up every triangle on this thread;
+  // some of the rasterizing may still end in the swap).
+  if (redraw && !preview_) fullCost_ = std::chrono::steady_clock::now() - start;
+  if (scene.view.brush) renderer.drawCursor(*scene.view.brush, camera, x, 0, width, height);
   return redraw;
 }
 

@@ -1,29 +1,52 @@
 #include "render/renderer.h"
 
+#include "render/display_proxy.h"
 #include "render/gl_objects.h"
 
 #include <Eigen/Geometry>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <memory>
 #include <vector>
 
 namespace parting {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
+/// Layers above this size are drawn through their proxy while the camera
+/// moves (twice the proxy's target, so a proxy always saves most of the work).
+constexpr int kProxyMinFaces = 2 * DisplayProxyOptions{}.targetFaces;
+
+/// Vertex arrays of one drawable triangle set: three unshared vertices per
+/// face, in face order (see shaders/mesh.vert.glsl).
+struct SurfaceGpu {
+  explicit SurfaceGpu(const GlApi& gl) : vao(gl), positions(gl), normals(gl), scalars(gl) {}
+  GlVertexArray vao;
+  GlBuffer positions, normals, scalars;
+  int vertexCount = 0;  ///< 3 * #F
+};
+
+/// The motion proxy of a large layer (render/display_proxy.h) on the GPU.
+struct ProxyGpu {
+  explicit ProxyGpu(const GlApi& gl) : surface(gl), sourceFace(gl, GL_R32I) {}
+  SurfaceGpu surface;
+  GlBufferTexture sourceFace;  ///< per proxy face: the original face whose word it shows
+  DisplayProxy shape;          ///< kept for the heat-map values (proxy vertex -> original vertex)
+  uint64_t scalarVersion = ~0ull;
+};
 
 /// GPU copy of one SceneLayer, with the versions it was built from.
 struct LayerGpu {
-  explicit LayerGpu(const GlApi& gl)
-      : vao(gl), positions(gl), normals(gl), scalars(gl), faceData(gl, GL_R32UI) {}
-  GlVertexArray vao;
-  GlBuffer positions, normals, scalars;  ///< three unshared vertices per face
+  explicit LayerGpu(const GlApi& gl) : full(gl), faceData(gl, GL_R32UI) {}
+  SurfaceGpu full;
+  std::unique_ptr<ProxyGpu> proxy;  ///< built on the first moving frame, dropped with the geometry
   GlBufferTexture faceData;
   const TriMesh* mesh = nullptr;
   uint64_t geometryVersion = ~0ull, faceDataVersion = ~0ull, scalarVersion = ~0ull;
-  int indexCount = 0;  ///< vertices to draw: 3 * #F
   double diagonal = 1.0;
+  std::array<Vec3, 2> box{Vec3::Zero(), Vec3::Zero()};  ///< bounding box of the positions
   float scalarMax = 0.0f;
 };
 
@@ -56,7 +79,7 @@ std::vector<float> vertexNormals(const TriMesh& mesh) {
 }
 
 /// Unshared vertices, three per face in face order (see shaders/mesh.vert.glsl).
-void uploadGeometry(LayerGpu& gpu, const TriMesh& mesh) {
+void uploadGeometry(SurfaceGpu& gpu, const TriMesh& mesh) {
   const std::vector<float> vertexNormal = vertexNormals(mesh);
   std::vector<float> positions(mesh.F.size() * 9), normals(mesh.F.size() * 9);
   for (size_t f = 0; f < mesh.F.size(); ++f)
@@ -71,15 +94,37 @@ void uploadGeometry(LayerGpu& gpu, const TriMesh& mesh) {
   gpu.normals.upload(GL_ARRAY_BUFFER, normals.data(), normals.size() * sizeof(float));
   gpu.vao.floatAttribute(0, gpu.positions, 3);
   gpu.vao.floatAttribute(1, gpu.normals, 3);
-  gpu.indexCount = static_cast<int>(3 * mesh.F.size());
-  gpu.diagonal = std::max(boundingBoxDiagonal(mesh), 1e-12);
+  gpu.vertexCount = static_cast<int>(3 * mesh.F.size());
+}
+
+/// Per-corner heat-map values: `value(v)` of each face's vertices. Returns their maximum.
+template <class Value>
+float uploadScalars(SurfaceGpu& gpu, const TriMesh& mesh, const Value& value) {
+  std::vector<float> scalars(3 * mesh.F.size(), 0.0f);
+  float top = 0.0f;
+  for (size_t f = 0; f < mesh.F.size(); ++f)
+    for (int k = 0; k < 3; ++k) {
+      scalars[3 * f + k] = value(static_cast<size_t>(mesh.F[f][k]));
+      top = std::max(top, scalars[3 * f + k]);
+    }
+  gpu.scalars.upload(GL_ARRAY_BUFFER, scalars.data(), scalars.size() * sizeof(float));
+  gpu.vao.floatAttribute(2, gpu.scalars, 1);
+  return top;
+}
+
+/// The layer's vertex scalar of original vertex v (0 where it has none).
+float layerScalar(const SceneLayer& layer, size_t v) {
+  return v < layer.vertexScalar.size() ? layer.vertexScalar[v] : 0.0f;
 }
 
 void syncLayer(LayerGpu& gpu, const SceneLayer& layer) {
   const TriMesh& mesh = *layer.mesh;
   const bool newMesh = gpu.mesh != layer.mesh || gpu.geometryVersion != layer.geometryVersion;
   if (newMesh) {
-    uploadGeometry(gpu, mesh);
+    uploadGeometry(gpu.full, mesh);
+    gpu.proxy.reset();
+    gpu.diagonal = std::max(boundingBoxDiagonal(mesh), 1e-12);
+    gpu.box = boundingBox(mesh);
     gpu.mesh = layer.mesh;
     gpu.geometryVersion = layer.geometryVersion;
   }
@@ -93,18 +138,27 @@ void syncLayer(LayerGpu& gpu, const SceneLayer& layer) {
     gpu.faceDataVersion = layer.faceDataVersion;
   }
   if (newMesh || gpu.scalarVersion != layer.scalarVersion) {
-    std::vector<float> scalars(3 * mesh.F.size(), 0.0f);
-    gpu.scalarMax = 0.0f;
-    for (size_t f = 0; f < mesh.F.size(); ++f)
-      for (int k = 0; k < 3; ++k) {
-        const size_t v = static_cast<size_t>(mesh.F[f][k]);
-        scalars[3 * f + k] = v < layer.vertexScalar.size() ? layer.vertexScalar[v] : 0.0f;
-        gpu.scalarMax = std::max(gpu.scalarMax, scalars[3 * f + k]);
-      }
-    gpu.scalars.upload(GL_ARRAY_BUFFER, scalars.data(), scalars.size() * sizeof(float));
-    gpu.vao.floatAttribute(2, gpu.scalars, 1);
+    gpu.scalarMax = uploadScalars(gpu.full, mesh, [&](size_t v) { return layerScalar(layer, v); });
     gpu.scalarVersion = layer.scalarVersion;
   }
+}
+
+/// The proxy of a synced layer, built on first use; its face words are the
+/// layer's (read through sourceFace), its heat-map values follow the layer's.
+const ProxyGpu& syncProxy(LayerGpu& gpu, const SceneLayer& layer, const GlApi& gl) {
+  if (!gpu.proxy) {
+    gpu.proxy = std::make_unique<ProxyGpu>(gl);
+    gpu.proxy->shape = makeDisplayProxy(*layer.mesh);
+    const DisplayProxy& shape = gpu.proxy->shape;
+    uploadGeometry(gpu.proxy->surface, shape.mesh);
+    gpu.proxy->sourceFace.upload(shape.sourceFace.data(), shape.sourceFace.size() * sizeof(int));
+  }
+  ProxyGpu& p = *gpu.proxy;
+  if (p.scalarVersion != layer.scalarVersion) {
+    uploadScalars(p.surface, p.shape.mesh, [&](size_t v) { return layerScalar(layer, p.shape.sourceVertex[v]); });
+    p.scalarVersion = layer.scalarVersion;
+  }
+  return p;
 }
 
 Eigen::Matrix3d tangentFrame(const Vec3& n) {
@@ -149,10 +203,10 @@ void addBox(LineBatch& lines, const Vec3& lo, const Vec3& size, const Eigen::Vec
   }
 }
 
-void addCircle(LineBatch& lines, const BrushCursor& brush, double lift) {
+void addCircle(LineBatch& lines, const BrushCursor& brush) {
   const Eigen::Matrix3d frame = tangentFrame(brush.normal);
   const Eigen::Vector3f color = brush.erase ? Eigen::Vector3f(1.0f, 0.3f, 0.2f) : Eigen::Vector3f(1.0f, 1.0f, 0.3f);
-  const Vec3 c = brush.center + frame.col(2) * lift;
+  const Vec3 c = brush.center;
   constexpr int kSegments = 48;
   for (int i = 0; i < kSegments; ++i) {
     const double a0 = 2 * kPi * i / kSegments, a1 = 2 * kPi * (i + 1) / kSegments;
@@ -191,14 +245,18 @@ struct Renderer::Impl {
     partOffsets.upload(offsets.data(), offsets.size() * sizeof(float));
   }
 
-  void drawSurface(const LayerGpu& gpu, const Scene& scene, const Camera& camera, const Eigen::Matrix4f& vp) {
+  /// The layer's surface, or its motion proxy when `proxy` is set (seams and
+  /// wireframe are off there: the proxy's edges are not the mesh's).
+  void drawSurface(const LayerGpu& gpu, const ProxyGpu* proxy, const Scene& scene, const Camera& camera,
+                   const Eigen::Matrix4f& vp) {
     const ViewSettings& v = scene.view;
     meshProgram.use();
     meshProgram.set("uViewProjection", vp);
     meshProgram.set("uEye", Eigen::Vector3f(camera.eye().cast<float>()));
     meshProgram.set("uFlat", v.flatShading ? 1 : 0);
-    meshProgram.set("uWireframe", v.wireframe ? 1 : 0);
-    meshProgram.set("uSeams", v.seams ? 1 : 0);
+    meshProgram.set("uWireframe", v.wireframe && !proxy ? 1 : 0);
+    meshProgram.set("uSeams", v.seams && !proxy ? 1 : 0);
+    meshProgram.set("uProxy", proxy ? 1 : 0);
     meshProgram.set("uOverlays", v.overlays ? 1 : 0);
     meshProgram.set("uViolations", v.violations && !v.heatMap ? 1 : 0);
     meshProgram.set("uHeatMap", v.heatMap ? 1 : 0);
@@ -207,11 +265,14 @@ struct Renderer::Impl {
     gpu.faceData.bind(0);
     partColors.bind(1);
     partOffsets.bind(2);
+    if (proxy) proxy->sourceFace.bind(3);
     meshProgram.set("uFaceData", 0);
     meshProgram.set("uPartColor", 1);
     meshProgram.set("uPartOffset", 2);
-    gpu.vao.bind();
-    gl.DrawArrays(GL_TRIANGLES, 0, gpu.indexCount);
+    meshProgram.set("uSourceFace", 3);  // its own unit even when unused: samplers of two types may not share one
+    const SurfaceGpu& surface = proxy ? proxy->surface : gpu.full;
+    surface.vao.bind();
+    gl.DrawArrays(GL_TRIANGLES, 0, surface.vertexCount);
   }
 
   void drawBatch(const LineBatch& batch, GLenum mode, bool lit, const Camera& camera, const Eigen::Matrix4f& vp) {
@@ -263,6 +324,27 @@ Renderer::Renderer(const GlApi& gl) : impl_(std::make_unique<Impl>(gl)) {}
 Renderer::~Renderer() = default;
 
 void Renderer::draw(const Scene& scene, const Camera& camera, int x, int y, int width, int height) {
+  drawScene(scene, camera, x, y, width, height);
+  if (scene.view.brush) drawCursor(*scene.view.brush, camera, x, y, width, height);
+}
+
+void Renderer::drawCursor(const BrushCursor& brush, const Camera& camera, int x, int y, int width, int height) {
+  Impl& r = *impl_;
+  const GlApi& gl = r.gl;
+  gl.Viewport(x, y, width, height);
+  gl.Disable(GL_DEPTH_TEST);
+  gl.Disable(GL_BLEND);
+  gl.Disable(GL_SCISSOR_TEST);
+  r.lines.clear();
+  addCircle(r.lines, brush);
+  const Eigen::Matrix4f vp = camera.projection(static_cast<double>(width) / std::max(height, 1)) * camera.view();
+  r.drawBatch(r.lines, GL_LINES, false, camera, vp);
+  gl.Enable(GL_DEPTH_TEST);
+  gl.BindVertexArray(0);
+  gl.UseProgram(0);
+}
+
+bool Renderer::drawScene(const Scene& scene, const Camera& camera, int x, int y, int width, int height, bool moving) {
   Impl& r = *impl_;
   const GlApi& gl = r.gl;
   const ViewSettings& v = scene.view;
@@ -279,14 +361,24 @@ void Renderer::draw(const Scene& scene, const Camera& camera, int x, int y, int 
   const bool usePieces = v.showPieces && scene.pieces.mesh;
   const bool useDeformed = !usePieces && v.showDeformed && scene.deformed.mesh;
   const SceneLayer& layer = usePieces ? scene.pieces : useDeformed ? scene.deformed : scene.original;
-  if (!layer.mesh || layer.mesh->F.empty()) return;
+  if (!layer.mesh || layer.mesh->F.empty()) return false;
   LayerGpu& gpu = usePieces ? r.pieces : useDeformed ? r.deformed : r.original;
   syncLayer(gpu, layer);
   const std::vector<ScenePart>& parts = usePieces ? scene.pieceParts : useDeformed ? scene.deformedParts : scene.parts;
   r.uploadParts(parts, v.explode, gpu.diagonal);
 
   const Eigen::Matrix4f vp = camera.projection(static_cast<double>(width) / std::max(height, 1)) * camera.view();
-  r.drawSurface(gpu, scene, camera, vp);
+  // A closed surface seen from outside shows only its front faces. Culling
+  // the back faces spares llvmpipe half the rasterizing (a 400k-face frame
+  // 80 -> 56 ms by a harness on OSMesa). Not in the exploded view, where the
+  // parts open up, nor with the eye inside the bounding box.
+  const Vec3 eye = camera.eye();
+  const bool eyeOutside = (eye.array() < gpu.box[0].array()).any() || (eye.array() > gpu.box[1].array()).any();
+  const bool cull = layer.closed && v.explode == 0.0f && eyeOutside;
+  if (cull) gl.Enable(GL_CULL_FACE);
+  const bool coarse = moving && layer.mesh->numFaces() > kProxyMinFaces;
+  r.drawSurface(gpu, coarse ? &syncProxy(gpu, layer, gl) : nullptr, scene, camera, vp);
+  gl.Disable(GL_CULL_FACE);
 
   r.solids.clear();
   r.lines.clear();
@@ -300,20 +392,13 @@ void Renderer::draw(const Scene& scene, const Camera& camera, int x, int y, int 
       addArrow(r.solids, origin, parts[p].direction, 0.18 * gpu.diagonal, c);
     }
   }
-  if (v.buildVolume) addBox(r.lines, boundingBox(*layer.mesh)[0], *v.buildVolume, Eigen::Vector3f(0.9f, 0.9f, 0.9f));
+  if (v.buildVolume) addBox(r.lines, gpu.box[0], *v.buildVolume, Eigen::Vector3f(0.9f, 0.9f, 0.9f));
   r.drawBatch(r.solids, GL_TRIANGLES, true, camera, vp);
   r.drawBatch(r.lines, GL_LINES, false, camera, vp);
-  if (v.brush) {
-    // The cursor stays visible where the surface hides part of the circle.
-    r.lines.clear();
-    addCircle(r.lines, *v.brush, 1e-3 * gpu.diagonal);
-    gl.Disable(GL_DEPTH_TEST);
-    r.drawBatch(r.lines, GL_LINES, false, camera, vp);
-    gl.Enable(GL_DEPTH_TEST);
-  }
   if (v.heatMap) r.drawLegend();
   gl.BindVertexArray(0);
   gl.UseProgram(0);
+  return coarse;
 }
 
 }  // namespace parting

@@ -22,11 +22,23 @@ class Renderer {
   Renderer(const Renderer&) = delete;
   Renderer& operator=(const Renderer&) = delete;
 
-  /// Clears and draws the scene into a width x height viewport of the bound framebuffer.
+  /// Clears and draws the scene, with the brush cursor if scene.view.brush is
+  /// set, into a width x height viewport of the bound framebuffer.
   void draw(const Scene& scene, const Camera& camera, int width, int height) { draw(scene, camera, 0, 0, width, height); }
   /// Same into the viewport at (x, y) (GL's convention: y from the bottom); the
   /// whole framebuffer is cleared to the background (the editor's panel covers the rest).
   void draw(const Scene& scene, const Camera& camera, int x, int y, int width, int height);
+  /// draw() without the brush cursor: what the editor caches, so that moving
+  /// the cursor does not re-render the mesh. `moving`: the camera is moving,
+  /// and a layer of more than 100k faces may be drawn through its coarse
+  /// proxy (render/display_proxy.h; seams and wireframe are left out there).
+  /// Returns true if it was (the image then is a preview, to redraw once the
+  /// camera stops).
+  bool drawScene(const Scene& scene, const Camera& camera, int x, int y, int width, int height, bool moving = false);
+  /// Only the brush cursor, over what the framebuffer holds: it is drawn
+  /// without the depth test (it stays visible where the surface hides part of
+  /// the circle), so it needs no depth buffer and can go over a copied frame.
+  void drawCursor(const BrushCursor& brush, const Camera& camera, int x, int y, int width, int height);
 
  private:
   struct Impl;

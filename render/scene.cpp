@@ -36,6 +36,13 @@ std::vector<uint32_t> packFaceData(const MeshTopology& topo, const std::vector<i
   return data;
 }
 
+bool isClosedOutward(const TriMesh& mesh, const MeshTopology& topo) {
+  if (mesh.F.empty()) return false;
+  for (const auto& faces : topo.edgeFaces)
+    if (faces[1] < 0) return false;
+  return signedVolume(mesh) > 0.0;
+}
+
 Eigen::Vector3f partColor(int i) {
   // Hand-picked distinguishable colours first (muted enough that the red
   // violation highlight and the overlays stay recognisable on top).

@@ -36,6 +36,10 @@ struct SceneLayer {
   uint64_t faceDataVersion = 0;        ///< bump when faceData changes
   std::vector<float> vertexScalar;     ///< #V heat-map values (displacement length), may be empty
   uint64_t scalarVersion = 0;          ///< bump when vertexScalar changes
+  /// Closed and oriented outward (every edge has two faces, positive volume):
+  /// seen from outside only front faces show, so the renderer culls the back
+  /// faces. Set it with the geometry (isClosedOutward); false draws both sides.
+  bool closed = false;
 };
 
 /// A part as the viewer shows it.
@@ -96,6 +100,10 @@ std::vector<uint32_t> packFaceData(const MeshTopology& topo, const std::vector<i
                                    const std::vector<ScenePart>& parts, const std::vector<Vec3>& normals,
                                    const std::vector<uint8_t>& noSeam, const std::vector<uint8_t>& noDeform,
                                    double minFacing = 0.0);
+
+/// True if every edge of `mesh` has two faces and its signed volume is
+/// positive (normals point out): SceneLayer::closed.
+bool isClosedOutward(const TriMesh& mesh, const MeshTopology& topo);
 
 /// Distinct colours for part i (a fixed palette, then golden-ratio hues).
 Eigen::Vector3f partColor(int i);

@@ -10,6 +10,8 @@ layout(location = 1) in vec3 aNormal;
 layout(location = 2) in float aScalar;
 
 uniform usamplerBuffer uFaceData;   // per face: FaceBits word
+uniform isamplerBuffer uSourceFace; // per proxy face: the original face it stands for (uProxy only)
+uniform int uProxy;                 // 1: drawing the motion proxy (render/display_proxy.h)
 uniform samplerBuffer uPartOffset;  // per part: xyz offset of the exploded view
 uniform mat4 uViewProjection;
 
@@ -21,7 +23,7 @@ flat out uint gFaceWord;
 
 void main() {
   int face = gl_VertexID / 3, corner = gl_VertexID - 3 * face;
-  uint word = texelFetch(uFaceData, face).r;
+  uint word = texelFetch(uFaceData, uProxy != 0 ? texelFetch(uSourceFace, face).r : face).r;
   uint part = word & 0xFFFFu;
   vec3 offset = part == 0xFFFFu ? vec3(0.0) : texelFetch(uPartOffset, int(part)).xyz;
   gPosition = aPosition + offset;

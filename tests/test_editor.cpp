@@ -82,6 +82,44 @@ TEST(EditorState, ShortcutsAndOptionUndo) {
   EXPECT_EQ(s.options.lambda, 5.0);
 }
 
+// The view re-renders only when what it shows changed: a snapshot with the
+// same labeling (a new energy, a new stage) keeps the face data's version.
+TEST(SceneSync, NewFaceDataOnlyWhenTheShownLabelingOrMasksChange) {
+  EditorState s;
+  setMesh(s, preparedSphere(16, 32), "");
+  const int n = s.mesh->loaded.mesh.numFaces();
+  auto snapshotWith = [&](int splitFace, uint64_t generation) {
+    auto parts = std::make_shared<DisplayParts>();
+    for (int f = 0; f < n; ++f) parts->facePart.push_back(f < splitFace ? 0 : 1);
+    parts->directions = {Vec3::UnitZ(), -Vec3::UnitZ()};
+    auto snap = std::make_shared<Snapshot>();
+    snap->generation = generation;
+    snap->parts = parts;
+    return snap;
+  };
+  SceneSync sync;
+  Scene scene;
+  s.snapshot = snapshotWith(n / 2, 1);
+  sync.update(s, scene);
+  ASSERT_EQ(static_cast<int>(scene.original.faceData.size()), n);
+  EXPECT_TRUE(scene.original.closed) << "the sphere is closed and faces out";
+  const uint64_t first = scene.original.faceDataVersion;
+  s.snapshot = snapshotWith(n / 2, 2);  // same labels, new objects
+  sync.update(s, scene);
+  EXPECT_EQ(scene.original.faceDataVersion, first);
+  s.snapshot = snapshotWith(n / 2 + 7, 3);
+  sync.update(s, scene);
+  EXPECT_NE(scene.original.faceDataVersion, first);
+  EXPECT_EQ(scene.original.faceData[n / 2] & kPartMask, 0u);
+  const uint64_t second = scene.original.faceDataVersion;
+  s.constraints.noSeam.assign(n, 0);
+  s.constraints.noSeam[3] = 1;
+  s.constraintsVersion = newVersion();
+  sync.update(s, scene);
+  EXPECT_NE(scene.original.faceDataVersion, second);
+  EXPECT_TRUE(scene.original.faceData[3] & kFaceNoSeam);
+}
+
 TEST(BrushTool, PaintEraseUndoRedo) {
   EditorState s;
   setMesh(s, preparedSphere(32, 64), "");

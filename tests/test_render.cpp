@@ -8,6 +8,7 @@
 #include "app/gl_context.h"
 #include "core/mesh_io.h"
 #include "core/mesh_topology.h"
+#include "render/display_proxy.h"
 #include "render/image.h"
 #include "render/renderer.h"
 #include "render/scene.h"
@@ -276,12 +277,139 @@ TEST_F(RenderTest, CachedViewRedrawsExactlyWhenTheSceneChanges) {
   s.repack(std::vector<uint8_t>(s.mesh.numFaces(), 1), {});
   drawCached(true);
   s.scene.view.explode = 0.3f;
-  drawCached(true);
+  const Image noCursor = drawCached(true);
+  // The brush cursor is drawn over the copy: moving it re-renders nothing,
+  // yet every frame shows it where it is, as a direct draw would.
   s.scene.view.brush = BrushCursor{Vec3::UnitX(), Vec3::UnitX(), 0.2, false};
-  drawCached(true);
+  const Image cursor = drawCached(false);
+  EXPECT_NE(cursor.rgba, noCursor.rgba) << "the cursor must show over the copied frame";
+  renderer_->draw(s.scene, s.camera, x0, 0, w, kH);
+  EXPECT_EQ(cursor.rgba, readFramebuffer(context_->gl(), kW, kH).rgba) << "the cursor over a copy must look like a direct draw";
   s.scene.view.brush->erase = true;
-  drawCached(true);
+  EXPECT_NE(drawCached(false).rgba, cursor.rgba) << "the erasing cursor has its own colour";
+  s.scene.view.brush->center = Vec3(0.6, 0.0, 0.8);
+  const Image moved = drawCached(false);
+  EXPECT_NE(moved.rgba, cursor.rgba);
+  s.scene.view.brush.reset();
+  EXPECT_EQ(drawCached(false).rgba, noCursor.rgba);
   EXPECT_NE(sceneKey(s.scene, s.camera, w, kH), sceneKey(s.scene, s.camera, w + 1, kH));
+}
+
+// SceneLayer::closed culls the back faces (half of llvmpipe's rasterizing):
+// from outside a closed, outward surface the image is the same, from inside
+// (the eye in the bounding box) nothing is culled.
+TEST_F(RenderTest, ClosedSurfacesCullBackFacesOnlyWhereNoneCanShow) {
+  SphereScene s;
+  ASSERT_TRUE(isClosedOutward(s.mesh, s.topo));
+  const Image both = render(s.scene, s.camera);
+  s.scene.original.closed = true;
+  EXPECT_EQ(render(s.scene, s.camera).rgba, both.rgba);
+
+  auto covered = [&](const Image& image) {
+    int n = 0;
+    for (int y = 0; y < kH; ++y)
+      for (int x = 0; x < kW; ++x) n += !near(image.pixel(x, y), s.scene.view.background, 2);
+    return n;
+  };
+  // A layer wrongly marked closed shows that the flag is obeyed: turned
+  // inside out, the sphere's near half faces away from the eye, so culling
+  // shows the far half's inside instead.
+  TriMesh inward = s.mesh;
+  for (Face& f : inward.F) std::swap(f[1], f[2]);
+  EXPECT_FALSE(isClosedOutward(inward, buildTopology(inward)));
+  Scene inverted = s.scene;
+  inverted.original.mesh = &inward;
+  inverted.original.geometryVersion = newVersion();
+  inverted.original.closed = false;
+  const Image nearHalf = render(inverted, s.camera);
+  inverted.original.closed = true;
+  EXPECT_NE(render(inverted, s.camera).rgba, nearHalf.rgba) << "back faces of a closed layer are culled";
+  // From the centre every face of the sphere is a back face: drawn.
+  Camera centre = s.camera;
+  centre.target = Vec3::Zero();
+  centre.distance = 0.01;
+  EXPECT_GT(covered(render(s.scene, centre)), kW * kH / 2) << "with the eye inside nothing is culled";
+
+  TriMesh open = s.mesh;
+  open.F.pop_back();
+  EXPECT_FALSE(isClosedOutward(open, buildTopology(open)));
+}
+
+// The motion proxy (render/display_proxy.h): far fewer faces, the same
+// shape, and every proxy face maps to an original face it came from.
+TEST(DisplayProxy, KeepsTheShapeWithAboutTheTargetFaceCount) {
+  const TriMesh big = test::makeSphere(320, 640);  // ~409k faces
+  const DisplayProxy proxy = makeDisplayProxy(big);
+  const int target = DisplayProxyOptions{}.targetFaces;
+  std::printf("proxy of %d faces: %d faces, %d vertices\n", big.numFaces(), proxy.mesh.numFaces(),
+              proxy.mesh.numVertices());
+  EXPECT_LE(proxy.mesh.numFaces(), target);
+  EXPECT_GT(proxy.mesh.numFaces(), target / 4);
+  ASSERT_EQ(proxy.sourceFace.size(), proxy.mesh.F.size());
+  ASSERT_EQ(proxy.sourceVertex.size(), proxy.mesh.V.size());
+  double area = 0.0, bigArea = 0.0, flipped = 0.0;
+  for (int f = 0; f < big.numFaces(); ++f) bigArea += faceArea(big, f);
+  for (int f = 0; f < proxy.mesh.numFaces(); ++f) {
+    const int source = proxy.sourceFace[f];
+    ASSERT_TRUE(source >= 0 && source < big.numFaces());
+    // Oriented as the face it stands for (clustering folds a few slivers).
+    if (faceAreaVector(proxy.mesh, f).dot(faceNormal(big, source)) <= 0.0) flipped += faceArea(proxy.mesh, f);
+    area += faceArea(proxy.mesh, f);
+  }
+  EXPECT_NEAR(area, bigArea, 0.05 * bigArea);
+  EXPECT_LT(flipped, 1e-3 * area);
+  for (int v = 0; v < proxy.mesh.numVertices(); ++v) {
+    EXPECT_NEAR(proxy.mesh.V[v].norm(), 1.0, 0.02) << "a clustered vertex stays on the unit sphere";
+    EXPECT_LT((proxy.mesh.V[v] - big.V[proxy.sourceVertex[v]]).norm(), 0.05);
+  }
+  const TriMesh small = test::makeSphere(16, 32);
+  const DisplayProxy same = makeDisplayProxy(small);
+  EXPECT_EQ(same.mesh.F, small.F);
+  EXPECT_EQ(same.sourceFace[7], 7);
+}
+
+// While the camera moves and redraws are slow, the cached view draws the
+// proxy; the first frame the camera is still draws the full mesh again.
+TEST_F(RenderTest, MovingCameraFramesDrawTheProxyUntilTheCameraStops) {
+  SphereScene s;
+  TriMesh big = test::makeSphere(320, 640);
+  const MeshTopology topo = buildTopology(big);
+  std::vector<int> facePart;
+  for (const Vec3& n : faceNormals(big)) facePart.push_back(n.z() >= 0 ? 0 : 1);
+  Scene scene;
+  scene.view.arrows = false;
+  scene.original.mesh = &big;
+  scene.original.geometryVersion = newVersion();
+  scene.original.closed = true;
+  scene.parts = makeSceneParts(big, facePart, {Vec3::UnitZ(), -Vec3::UnitZ()});
+  scene.original.faceData = packFaceData(topo, facePart, scene.parts, faceNormals(big), {}, {});
+  scene.original.faceDataVersion = newVersion();
+  CachedSceneView view(context_->gl(), std::chrono::milliseconds(0));  // every redraw counts as slow
+  auto drawCached = [&](bool expectRedraw) {
+    EXPECT_EQ(view.draw(*renderer_, scene, s.camera, 0, kW, kH), expectRedraw);
+    return readFramebuffer(context_->gl(), kW, kH);
+  };
+  drawCached(true);
+  s.camera.orbit(40, 0, kH);
+  const Image preview = drawCached(true);
+  renderer_->draw(scene, s.camera, kW, kH);
+  const Image full = readFramebuffer(context_->gl(), kW, kH);
+  EXPECT_NE(preview.rgba, full.rgba) << "a moving frame draws the proxy";
+  // The preview shows the same parts where the full image does (no seam lines there).
+  int same = 0, covered = 0;
+  for (int y = 0; y < kH; ++y)
+    for (int x = 0; x < kW; ++x) {
+      const auto p = preview.pixel(x, y), q = full.pixel(x, y);
+      if (near(q, scene.view.background, 2)) continue;
+      ++covered;
+      same += std::abs(p[0] - q[0]) + std::abs(p[1] - q[1]) + std::abs(p[2] - q[2]) < 40;
+    }
+  EXPECT_GT(covered, kW * kH / 10);
+  EXPECT_GT(same, covered * 9 / 10);
+  EXPECT_EQ(drawCached(true).rgba, full.rgba) << "the camera stopped: the full mesh is drawn";
+  drawCached(false);
+  EXPECT_TRUE(renderer_->drawScene(scene, s.camera, 0, 0, kW, kH, true));
+  EXPECT_FALSE(renderer_->drawScene(s.scene, s.camera, 0, 0, kW, kH, true)) << "small meshes have no proxy";
 }
 
 TEST_F(RenderTest, LargeMeshFramesAreFastAfterUpload) {

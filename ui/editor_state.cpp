@@ -147,6 +147,17 @@ void frameFaces(EditorState& state, const std::vector<int>& faces) {
   state.camera.sceneRadius = sceneRadius + (state.camera.target - 0.5 * (boundingBox(m)[0] + boundingBox(m)[1])).norm();
 }
 
+namespace {
+
+bool sameParts(const std::vector<ScenePart>& a, const std::vector<ScenePart>& b) {
+  auto same = [](const ScenePart& p, const ScenePart& q) {
+    return p.direction == q.direction && p.centroid == q.centroid && p.anchor == q.anchor && p.color == q.color;
+  };
+  return a.size() == b.size() && std::equal(a.begin(), a.end(), b.begin(), same);
+}
+
+}  // namespace
+
 void SceneSync::update(const EditorState& state, Scene& scene) {
   const std::optional<BrushCursor> cursor = scene.view.brush;  // set by the app, kept
   scene.view = state.view;
@@ -168,19 +179,28 @@ void SceneSync::update(const EditorState& state, Scene& scene) {
   if (meshChanged) {
     scene.original.mesh = &mesh.loaded.mesh;
     scene.original.geometryVersion = state.meshVersion;
+    scene.original.closed = isClosedOutward(mesh.loaded.mesh, mesh.topology);
   }
   const bool labelsChanged = meshChanged || generation != generation_ || parts != parts_;
   if (labelsChanged || constraintsVersion_ != state.constraintsVersion || framedVersion_ != state.framedVersion) {
     static const std::vector<int> none;
     const std::vector<int>& facePart = parts ? parts->facePart : none;
-    scene.parts = makeSceneParts(mesh.loaded.mesh, facePart, parts ? parts->directions : std::vector<Vec3>{});
-    scene.original.faceData = packFaceData(mesh.topology, facePart, scene.parts, mesh.normals,
-                                           state.constraints.noSeam, state.constraints.noDeform,
-                                           minFacing(state.options));
+    std::vector<ScenePart> sceneParts =
+        makeSceneParts(mesh.loaded.mesh, facePart, parts ? parts->directions : std::vector<Vec3>{});
+    std::vector<uint32_t> faceData = packFaceData(mesh.topology, facePart, sceneParts, mesh.normals,
+                                                  state.constraints.noSeam, state.constraints.noDeform,
+                                                  minFacing(state.options));
     for (int f : state.framedFaces) {
-      if (f >= 0 && f < static_cast<int>(scene.original.faceData.size())) scene.original.faceData[f] |= kFaceHighlight;
+      if (f >= 0 && f < static_cast<int>(faceData.size())) faceData[f] |= kFaceHighlight;
     }
-    scene.original.faceDataVersion = newVersion();
+    // The worker publishes snapshots that often show the same labeling (a
+    // new energy or stage only); the same words keep the version, so the view
+    // is not re-rendered (a 400k-face redraw costs ~100 ms on llvmpipe).
+    if (meshChanged || faceData != scene.original.faceData || !sameParts(sceneParts, scene.parts)) {
+      scene.parts = std::move(sceneParts);
+      scene.original.faceData = std::move(faceData);
+      scene.original.faceDataVersion = newVersion();
+    }
   }
   const DeformedResult* deformed = snap ? snap->deformed.get() : nullptr;
   if (meshChanged || deformed != deformed_) {
