@@ -14,7 +14,7 @@ namespace {
 
 const std::set<std::string> kCommands = {"load",  "set",    "brush",   "radius",  "view",          "stroke",
                                          "erase_stroke", "stroke_across_seam", "undo", "redo", "run", "stop",
-                                         "restart", "deform", "pieces", "wait", "wait_converged", "wait_sets",
+                                         "restart", "deform", "pieces", "orbit", "wait", "wait_converged", "wait_sets",
                                          "wait_pieces", "save",
                                          "export", "quit"};
 
@@ -178,6 +178,16 @@ bool EditorScript::execute(ScriptHost& host, const Line& line, double now) {
   else if (c == "wait") {
     waiting_ = true;
     return waited >= number(w, 1, 1.0);
+  } else if (c == "orbit") {
+    // A steady drag: the camera turns a little every frame, as under the mouse.
+    needArgs(2);
+    const double degrees = std::stod(w[1]), seconds = std::max(std::stod(w[2]), 1e-3);
+    if (!waiting_) orbited_ = 0.0;
+    waiting_ = true;
+    const double turn = degrees * std::min(waited / seconds, 1.0);
+    s.camera.turn((turn - orbited_) * 3.14159265358979 / 180.0, 0.0);
+    orbited_ = turn;
+    return waited >= seconds;
   } else if (c == "wait_pieces") {
     waiting_ = true;
     if (waited > number(w, 1, 600.0)) throw InputError(c + ": timed out");

@@ -16,6 +16,7 @@
 //   undo | redo
 //   run | stop | restart | deform
 //   pieces                            make the process's solids, keep them up to date, show them
+//   orbit DEGREES SECONDS             turn the camera about its up axis, a step every frame (a drag)
 //   wait SECONDS                      keep drawing
 //   wait_converged [TIMEOUT]          until the worker converged for the current constraints and is idle
 //   wait_sets [TIMEOUT]               until the candidate sets exist
@@ -67,6 +68,7 @@ class EditorScript {
   size_t next_ = 0;
   bool waiting_ = false;
   double waitStart_ = 0.0;
+  double orbited_ = 0.0;  ///< degrees the running `orbit` has turned
   std::string error_;
 };
 

@@ -47,8 +47,12 @@ Eigen::Matrix4f Camera::projection(double aspect) const {
 
 void Camera::orbit(double dx, double dy, int height) {
   const double scale = 3.0 / std::max(height, 1);  // a drag over the full height turns ~170 degrees
-  const Eigen::AngleAxisd yaw(-dx * scale, up());
-  const Eigen::AngleAxisd pitch(-dy * scale, right());
+  turn(-dx * scale, -dy * scale);
+}
+
+void Camera::turn(double yawRadians, double pitchRadians) {
+  const Eigen::AngleAxisd yaw(yawRadians, up());
+  const Eigen::AngleAxisd pitch(pitchRadians, right());
   orientation = (yaw * pitch * orientation).normalized();
 }
 

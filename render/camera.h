@@ -37,6 +37,8 @@ struct Camera {
 
   /// Turntable-free orbit: `dx`, `dy` in pixels of a viewport `height` pixels tall.
   void orbit(double dx, double dy, int height);
+  /// Turns the view about the current up axis, then the right axis (radians).
+  void turn(double yawRadians, double pitchRadians);
   /// Moves the target in the view plane by a pixel offset.
   void pan(double dx, double dy, int height);
   /// Scales the distance by 0.9^steps (positive = closer).

@@ -50,7 +50,7 @@ bool hasSeamThrough(const MeshTopology& topo, const std::vector<int>& labels, co
 
 TEST(EditorScript, ParsesAndRejectsUnknownCommands) {
   const std::string dir = test::scratchDir("editor_script");
-  std::ofstream(dir + "/ok.txt") << "# comment\nset lambda 100\nbrush no-seam\nwait 0.1\nquit\n";
+  std::ofstream(dir + "/ok.txt") << "# comment\nset lambda 100\nbrush no-seam\norbit 90 0.5\nwait 0.1\nquit\n";
   EXPECT_NO_THROW(EditorScript::load(dir + "/ok.txt"));
   std::ofstream(dir + "/bad.txt") << "set lambda 100\nfly away\n";
   try {
@@ -288,6 +288,7 @@ TEST(EditorXvfb, ScriptedStrokeAcrossASeam) {
                                         "wait_converged 120\n"
                                         "save "
                                      << dir << "/before.json\n"
+                                        "orbit 40 0.3\n"
                                         "brush no-seam\n"
                                         "radius 0.03\n"
                                         "stroke_across_seam 5\n"
