@@ -357,12 +357,13 @@ void EditorApp::drawFrame() {
 
 int EditorApp::run(const std::string& frameLog) {
   const auto start = Clock::now();
-  std::vector<float> frameTimes, uiTimes, cpuTimes;
+  std::vector<float> frameTimes, uiTimes, cpuTimes, orbitTimes;
   while (!glfwWindowShouldClose(window_.window()) && !state_.requests.quit) {
     const auto t0 = Clock::now();
     const double cpu0 = threadCpuMilliseconds();
     glfwPollEvents();
     pullSnapshot();
+    const bool orbiting = script_ && script_->orbiting();  // this frame draws a turned camera
     if (script_) {
       script_->tick(*this, std::chrono::duration<double>(t0 - start).count());
       if (script_->finished()) state_.requests.quit = true;
@@ -376,6 +377,7 @@ int EditorApp::run(const std::string& frameLog) {
     const float ms = std::chrono::duration<float, std::milli>(Clock::now() - t0).count();
     state_.frames.add(ms);
     frameTimes.push_back(ms);
+    if (orbiting) orbitTimes.push_back(ms);
     uiTimes.push_back(ms - glMilliseconds_);
     cpuTimes.push_back(static_cast<float>(threadCpuMilliseconds() - cpu0));
     // Without vsync (Xvfb) cap at ~60 Hz so the UI leaves the cores to the worker.
@@ -393,11 +395,16 @@ int EditorApp::run(const std::string& frameLog) {
     const std::vector<float> sorted = sortedTail(frameTimes), ui = sortedTail(uiTimes), cpu = sortedTail(cpuTimes);
     auto at = [&](double p) { return sorted.empty() ? 0.0f : sorted[size_t(p * (sorted.size() - 1))]; };
     auto uiAt = [&](double p) { return ui.empty() ? 0.0f : ui[size_t(p * (ui.size() - 1))]; };
+    std::sort(orbitTimes.begin(), orbitTimes.end());
+    const std::vector<float>& orbit = orbitTimes;
+    auto orbitAt = [&](double p) { return orbit.empty() ? 0.0f : orbit[size_t(p * (orbit.size() - 1))]; };
     std::ofstream out(frameLog);
     out << "{\"warmup_frames\": " << kWarmupFrames << ", \"frames\": " << sorted.size() << ", \"p50_ms\": " << at(0.5) << ", \"p99_ms\": " << at(0.99)
         << ", \"max_ms\": " << (sorted.empty() ? 0.0f : sorted.back()) << ", \"ui_p50_ms\": " << uiAt(0.5)
         << ", \"ui_p99_ms\": " << uiAt(0.99) << ", \"ui_max_ms\": " << (ui.empty() ? 0.0f : ui.back())
         << ", \"cpu_p99_ms\": " << (cpu.empty() ? 0.0f : cpu[size_t(0.99 * (cpu.size() - 1))])
+        << ", \"orbit_frames\": " << orbit.size() << ", \"orbit_p50_ms\": " << orbitAt(0.5)
+        << ", \"orbit_p99_ms\": " << orbitAt(0.99) << ", \"orbit_max_ms\": " << (orbit.empty() ? 0.0f : orbit.back())
         << ", \"edit_first_change_ms\": " << jsonArray(firstChangeMs_)
         << ", \"edit_converged_ms\": " << jsonArray(convergedMs_) << "}\n";
   }

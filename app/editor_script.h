@@ -54,6 +54,8 @@ class EditorScript {
   /// Runs commands until one waits or the script ends; `now` in seconds.
   void tick(ScriptHost& host, double now);
   bool finished() const { return next_ >= lines_.size() && !waiting_; }
+  /// An `orbit` is turning the camera (its frames are logged apart).
+  bool orbiting() const { return waiting_ && next_ < lines_.size() && lines_[next_].words[0] == "orbit"; }
   bool failed() const { return !error_.empty(); }
   const std::string& error() const { return error_; }
 

@@ -316,6 +316,7 @@ TEST(EditorXvfb, ScriptedStrokeAcrossASeam) {
   std::ifstream(dir + "/frames.json") >> frames;
   std::printf("editor frames: %s\n", frames.dump().c_str());
   EXPECT_GT(frames["frames"].get<int>(), 10);
+  EXPECT_GT(frames["orbit_frames"].get<int>(), 2) << "the orbit turns the camera over several frames";
   // The UI thread's own work (CPU time) stays far below a frame budget while
   // the worker runs. Wall times (without GL, and whole frames including
   // llvmpipe's rasterization) are asserted only when the machine is not
