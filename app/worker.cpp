@@ -102,7 +102,7 @@ void OptimizationWorker::post(const std::function<void(Pending&)>& edit, bool ca
     std::lock_guard<std::mutex> lock(mutex_);
     edit(*pending_);
     if (cancel) cancel_.store(true);
-    cancelPieces_.store(true);
+    cancelOnEdit_.store(true);
   }
   wake_.notify_one();
 }
@@ -451,7 +451,7 @@ void OptimizationWorker::loop() {
     }
     // Any edit cancels this stage (the deformation it may need included), so painting never waits for it.
     Progress stageProgress = progress;
-    stageProgress.cancel = &cancelPieces_;
+    stageProgress.cancel = &cancelOnEdit_;
     std::optional<PipelineResult> result;
     timed("pieces", [&] { result = processResult(stageProgress); });
     publishPieces(*result);
@@ -467,7 +467,7 @@ void OptimizationWorker::loop() {
       edits = std::move(*pending_);
       *pending_ = Pending{};
       cancel_.store(false);
-      cancelPieces_.store(false);
+      cancelOnEdit_.store(false);
       busy_.store(true);
     }
     if (edits.quit) break;
@@ -489,7 +489,17 @@ void OptimizationWorker::loop() {
         if (!s.solver) createSolver();
         step();
       } else if (s.needDeform) {
-        deformNow(progress);
+        // A stroke made while the settled labeling deforms is answered at once:
+        // the deformation of the old labeling is dropped and runs again when
+        // the new one settles.
+        Progress deformProgress = progress;
+        deformProgress.cancel = &cancelOnEdit_;
+        try {
+          deformNow(deformProgress);
+        } catch (const Cancelled&) {
+          s.stage = "cancelled";
+          s.log(LogEntry::Level::Info, "deformation stopped by an edit: it runs again when the labeling settles");
+        }
       } else if (s.exportDir) {
         exportNow();
       } else if (s.needPieces) {

@@ -86,7 +86,9 @@ class OptimizationWorker {
   std::condition_variable wake_;
   std::unique_ptr<Pending> pending_;
   std::atomic<bool> cancel_{false};
-  std::atomic<bool> cancelPieces_{false};  ///< set by every edit: making pieces (seconds) never delays one
+  /// Set by every edit: the deformation after convergence and making pieces
+  /// (seconds each at 400k faces) never delay one; they run again after it.
+  std::atomic<bool> cancelOnEdit_{false};
   std::atomic<bool> busy_{false};
   std::unique_ptr<State> state_;  ///< touched only by the worker thread
   std::thread thread_;

@@ -10,6 +10,7 @@
 #include "core/session.h"
 #include "ui/brush_tool.h"
 #include "core/constraint_check.h"
+#include "core/default_model.h"
 #include "ui/panel.h"
 #include "tests/support.h"
 
@@ -25,14 +26,18 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-std::shared_ptr<const PreparedMesh> preparedSphere(int rings = 16, int segments = 32) {
+std::shared_ptr<const PreparedMesh> prepared(TriMesh mesh) {
   LoadedMesh loaded;
-  loaded.mesh = test::makeSphere(rings, segments);
+  loaded.mesh = std::move(mesh);
   loaded.inputTriangles = loaded.mesh.numFaces();
   for (int f = 0; f < loaded.mesh.numFaces(); ++f) loaded.inputToFace.push_back(f);
   loaded.flipped.assign(loaded.mesh.F.size(), 0);
   loaded.components = 1;
   return std::make_shared<const PreparedMesh>(prepareMesh(std::move(loaded)));
+}
+
+std::shared_ptr<const PreparedMesh> preparedSphere(int rings = 16, int segments = 32) {
+  return prepared(test::makeSphere(rings, segments));
 }
 
 /// True when no edge of a face with mask[f] separates two labels.
@@ -250,6 +255,53 @@ TEST(Worker, StrokeAcrossASeamIsHonouredIncrementally) {
   const double stopSeconds = std::chrono::duration<double>(Clock::now() - t0).count();
   std::printf("worker stopped in %.1f ms\n", stopSeconds * 1e3);
   EXPECT_LT(stopSeconds, 0.1 * test::kSanitizerSlowdown) << "the UI must be able to stop the worker within 100 ms";
+}
+
+// A stroke made while the settled labeling deforms stops the deformation
+// (the stroke is answered at once); the deformation runs again, for the new
+// labeling, once that settles.
+TEST(Worker, AStrokeStopsTheDeformationWhichRunsAgainAfterIt) {
+  const auto mesh = prepared(makeDefaultModel());  // its parts violate (C1) before ARAP
+  OptimizationWorker worker;  // deforms by itself after convergence
+  worker.setMesh(mesh);
+  PipelineOptions o = fastOptions();
+  o.arapIterations = 100;  // a deformation long enough to be caught running
+  worker.setOptions(o);
+  UserConstraints c;
+  c.resize(mesh->unit.numFaces());
+  worker.setConstraints(c, 1);
+  worker.run();
+  const auto start = Clock::now();
+  std::shared_ptr<const Snapshot> snap;
+  while (std::chrono::duration<double>(Clock::now() - start).count() < 120) {
+    snap = worker.latest();
+    if (snap->stage == "deform") break;
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  }
+  ASSERT_EQ(snap->stage, "deform") << "the converged labeling should be deforming";
+  ASSERT_FALSE(snap->labels.empty());
+  // Paint across a seam, as in the test above.
+  int seamFace = -1;
+  for (int e = 0; e < mesh->topology.numEdges() && seamFace < 0; ++e) {
+    const auto [f, g] = mesh->topology.edgeFaces[e];
+    if (g >= 0 && snap->labels[f] != snap->labels[g]) seamFace = f;
+  }
+  ASSERT_GE(seamFace, 0);
+  BrushFill fill(mesh->unit, mesh->topology);
+  const Face& t = mesh->unit.F[seamFace];
+  const Vec3 center = (mesh->unit.V[t[0]] + mesh->unit.V[t[1]] + mesh->unit.V[t[2]]) / 3.0;
+  for (int f : fill.facesWithin(seamFace, center, 0.06)) c.noSeam[f] = 1;
+  worker.setConstraints(c, 2);
+  worker.run();
+  snap = waitConverged(worker, 2, 120);
+  ASSERT_TRUE(snap);
+  EXPECT_TRUE(noSeamThrough(mesh->topology, snap->labels, c.noSeam));
+  bool stopped = false;
+  for (const LogEntry& e : snap->messages) stopped |= e.text.find("deformation stopped by an edit") == 0;
+  EXPECT_TRUE(stopped) << "the running deformation should have been stopped by the stroke";
+  ASSERT_TRUE(snap->deformed) << "the new labeling is deformed once it settles";
+  ASSERT_TRUE(snap->parts);
+  EXPECT_EQ(snap->deformed->facePart, snap->parts->facePart) << "the deformation is of the new labeling";
 }
 
 // ---- the real editor under Xvfb --------------------------------------------
