@@ -257,8 +257,9 @@ void EditorApp::handleRequests() {
     });
   }
   if (r.optionsChanged) worker_.setOptions(state_.options);
-  if (r.constraintsChanged) worker_.setConstraints(state_.constraints, state_.constraintsVersion);
-  if (r.optionsChanged || r.constraintsChanged) worker_.run();  // continue from the current labeling
+  // Continue from the current labeling (no restart), in the same edit as the constraints.
+  if (r.constraintsChanged) worker_.setConstraints(state_.constraints, state_.constraintsVersion, true);
+  if (r.optionsChanged) worker_.run();
   if (r.restart) worker_.restart();
   if (r.run) worker_.run();
   if (r.stop) worker_.stop();

@@ -29,8 +29,9 @@ Eigen::Vector2d toPixels(const Camera& camera, const Vec3& p, const Eigen::Vecto
 }
 
 /// Frames a seam edge between parts 0 and 1 (the one nearest the middle of
-/// their common seam) and drags the brush across it, vertically on screen.
-std::string strokeAcrossSeam(ScriptHost& host, double lengthInRadii) {
+/// their common seam) and returns in `path` the world points of a stroke
+/// across it, vertically on screen; "" or the reason there is none.
+std::string aimAcrossSeam(ScriptHost& host, double lengthInRadii, std::vector<Vec3>& path) {
   EditorState& s = host.state();
   const Snapshot* snap = s.snapshot.get();
   if (!s.mesh || !snap || !snap->parts) return "stroke_across_seam: no labeling yet";
@@ -62,13 +63,9 @@ std::string strokeAcrossSeam(ScriptHost& host, double lengthInRadii) {
   s.camera.lookAlong(-n, across);
   s.camera.distance = std::max(length / (0.8 * std::tan(s.camera.fovYDegrees * 3.14159265358979 / 360.0)),
                                4.0 * s.brush.radius);
-  std::vector<Eigen::Vector2d> pixels;
+  path.clear();
   constexpr int kSteps = 24;
-  for (int k = 0; k <= kSteps; ++k) {
-    const Vec3 p = mid + across * (length * (double(k) / kSteps - 0.5)) + n * 1e-3 * s.brush.radius;
-    pixels.push_back(toPixels(s.camera, p, host.windowSize()));
-  }
-  host.stroke(pixels, false);
+  for (int k = 0; k <= kSteps; ++k) path.push_back(mid + across * (length * (double(k) / kSteps - 0.5)) + n * 1e-3 * s.brush.radius);
   return "";
 }
 
@@ -166,8 +163,18 @@ bool EditorScript::execute(ScriptHost& host, const Line& line, double now) {
     }
     host.stroke(pixels, c == "erase_stroke");
   } else if (c == "stroke_across_seam") {
-    const std::string problem = strokeAcrossSeam(host, number(w, 1, 4.0));
-    if (!problem.empty()) throw InputError(problem);
+    // Aim first, paint 0.3 s later: a user stops the camera before painting,
+    // so the stroke does not share its frames with a camera move.
+    if (!waiting_) {
+      const std::string problem = aimAcrossSeam(host, number(w, 1, 4.0), seamPath_);
+      if (!problem.empty()) throw InputError(problem);
+      waiting_ = true;
+      return false;
+    }
+    if (waited < 0.3) return false;
+    std::vector<Eigen::Vector2d> pixels;
+    for (const Vec3& p : seamPath_) pixels.push_back(toPixels(s.camera, p, host.windowSize()));
+    host.stroke(pixels, false);
   } else if (c == "undo") undoEdit(s);
   else if (c == "redo") redoEdit(s);
   else if (c == "run") s.requests.run = true;

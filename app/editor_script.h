@@ -10,8 +10,9 @@
 //   radius R                          brush radius, fraction of the bounding-box diagonal
 //   view NAME                         +x -x +y -y +z -z iso part
 //   stroke X0 Y0 X1 Y1 [STEPS]        drag the brush from (X0,Y0) to (X1,Y1), window fractions 0..1
-//   stroke_across_seam [LENGTH]       frame a seam between the two largest parts and drag across it
-//                                     (LENGTH in brush radii, default 4); fails if there is no seam
+//   stroke_across_seam [LENGTH]       frame a seam between the two largest parts and, 0.3 s later,
+//                                     drag across it (LENGTH in brush radii, default 4); fails if
+//                                     there is no seam
 //   erase_stroke ...                  like stroke, with the erase modifier
 //   undo | redo
 //   run | stop | restart | deform
@@ -71,6 +72,7 @@ class EditorScript {
   bool waiting_ = false;
   double waitStart_ = 0.0;
   double orbited_ = 0.0;  ///< degrees the running `orbit` has turned
+  std::vector<Vec3> seamPath_;  ///< world points of the stroke `stroke_across_seam` aimed at
   std::string error_;
 };
 

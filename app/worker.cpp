@@ -69,6 +69,9 @@ struct OptimizationWorker::State {
   uint64_t messageSequence = 0, generation = 0;
   Clock::time_point lastPublish;
   std::mutex publishMutex;  ///< progress callbacks publish from pool threads
+  std::shared_ptr<const DisplayParts> shownParts;  ///< parts of the last snapshot, of:
+  std::vector<int> shownLabels;                    ///< its labels
+  std::shared_ptr<const std::vector<Vec3>> shownDirections;  ///< and its label directions
 
   void log(LogEntry::Level level, const std::string& text, std::vector<int> faces = {}) {
     messages.push_back({level, text, std::move(faces), ++messageSequence});
@@ -113,8 +116,13 @@ void OptimizationWorker::setMesh(std::shared_ptr<const PreparedMesh> mesh) {
 void OptimizationWorker::setOptions(const PipelineOptions& options) {
   post([&](Pending& p) { p.options = options; }, true);
 }
-void OptimizationWorker::setConstraints(const UserConstraints& constraints, uint64_t version) {
-  post([&](Pending& p) { p.constraints = std::make_pair(constraints, version); }, false);
+void OptimizationWorker::setConstraints(const UserConstraints& constraints, uint64_t version, bool run) {
+  post(
+      [&](Pending& p) {
+        p.constraints = std::make_pair(constraints, version);
+        if (run) p.run = true, p.stop = false;
+      },
+      false);
 }
 void OptimizationWorker::restoreLabeling(std::vector<int> labels, std::vector<Vec3> directions) {
   post([&](Pending& p) { p.restore = std::make_pair(std::move(labels), std::move(directions)); }, false);
@@ -204,8 +212,16 @@ void OptimizationWorker::loop() {
       snap->labelDirections = s.restore->second;
     }
     if (s.mesh && !snap->labels.empty() && snap->labelDirections) {
-      snap->parts = std::make_shared<const DisplayParts>(computeDisplayParts(
-          s.mesh->loaded.mesh, s.mesh->topology, s.mesh->normals, snap->labels, *snap->labelDirections));
+      // The parts cost ~30 ms at 400k faces; many snapshots (an edit taken,
+      // a stage, a failed expansion) show the labeling of the last one.
+      const bool same = s.shownParts && s.shownLabels == snap->labels && s.shownDirections == snap->labelDirections;
+      if (!same) {
+        s.shownParts = std::make_shared<const DisplayParts>(computeDisplayParts(
+            s.mesh->loaded.mesh, s.mesh->topology, s.mesh->normals, snap->labels, *snap->labelDirections));
+        s.shownLabels = snap->labels;
+        s.shownDirections = snap->labelDirections;
+      }
+      snap->parts = s.shownParts;
     }
     snap->expansions = s.expansions;
     snap->deformed = s.deformed;
@@ -231,6 +247,7 @@ void OptimizationWorker::loop() {
   auto applyEdits = [&](Pending& p) {
     if (p.mesh) {
       s.mesh = *p.mesh;
+      s.shownParts.reset();  // parts of another mesh, whatever their labels
       s.sets.reset();
       s.setDirections.reset();
       s.solver.reset();

@@ -51,7 +51,10 @@ class OptimizationWorker {
   // Edits (thread-safe, return at once; the latest of each kind wins).
   void setMesh(std::shared_ptr<const PreparedMesh> mesh);
   void setOptions(const PipelineOptions& options);
-  void setConstraints(const UserConstraints& constraints, uint64_t version);
+  /// New painted constraints; `run` also continues the optimization from the
+  /// current labeling, in the same edit (the worker never acts on the
+  /// constraints alone first: a 400k-face feasibility check would go first).
+  void setConstraints(const UserConstraints& constraints, uint64_t version, bool run = false);
   /// A labeling to start from once the sets exist (a reopened session):
   /// per-face labels into `directions`, matched to sets by direction.
   void restoreLabeling(std::vector<int> labels, std::vector<Vec3> directions);
