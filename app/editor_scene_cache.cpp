@@ -49,8 +49,9 @@ std::vector<double> sceneKey(const Scene& scene, const Camera& camera, int width
 bool CachedSceneView::draw(Renderer& renderer, const Scene& scene, const Camera& camera, int x, int width,
                            int height) {
   if (width <= 0 || height <= 0) return false;
-  if (!target_ || target_->width() != width || target_->height() != height) {
-    target_ = std::make_unique<GlFramebuffer>(gl_, width, height);
+  if (!surface_ || surface_->width() != width || surface_->height() != height) {
+    surface_ = std::make_unique<GlFramebuffer>(gl_, width, height);
+    composed_ = std::make_unique<GlFramebuffer>(gl_, width, height);
     key_.clear();
   }
   std::vector<double> key = sceneKey(scene, camera, width, height);
@@ -59,8 +60,17 @@ bool CachedSceneView::draw(Renderer& renderer, const Scene& scene, const Camera&
   const auto start = std::chrono::steady_clock::now();
   if (redraw) {
     const bool moving = !key_.empty() && cameraNow != cameraKey_ && fullCost_ >= slowRedraw_;
-    target_->bind();
-    preview_ = renderer.drawScene(scene, camera, 0, 0, width, height, moving);
+    surface_->bind();
+    lastDraw_ = renderer.drawSurface(scene, camera, 0, 0, width, height, moving, true);
+    preview_ = lastDraw_ == Renderer::SurfaceDraw::Proxy;
+    // Arrows and box go on a copy: the surface image stays the base of the
+    // next partial pass, and the arrows still hide behind the surface.
+    gl_.BindFramebuffer(GL_READ_FRAMEBUFFER, surface_->id());
+    gl_.BindFramebuffer(GL_DRAW_FRAMEBUFFER, composed_->id());
+    gl_.BlitFramebuffer(0, 0, width, height, 0, 0, width, height, GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT,
+                        GL_NEAREST);
+    composed_->bind();
+    renderer.drawDecorations(scene, camera, 0, 0, width, height);
     key_ = std::move(key);
     cameraKey_ = std::move(cameraNow);
   }
@@ -69,14 +79,14 @@ bool CachedSceneView::draw(Renderer& renderer, const Scene& scene, const Camera&
   const Eigen::Vector3f& bg = scene.view.background;
   gl_.ClearColor(bg.x(), bg.y(), bg.z(), 1.0f);
   gl_.Clear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
-  gl_.BindFramebuffer(GL_READ_FRAMEBUFFER, target_->id());
+  gl_.BindFramebuffer(GL_READ_FRAMEBUFFER, composed_->id());
   gl_.BindFramebuffer(GL_DRAW_FRAMEBUFFER, 0);
   gl_.BlitFramebuffer(0, 0, width, height, x, 0, x + width, height, GL_COLOR_BUFFER_BIT, GL_NEAREST);
   gl_.BindFramebuffer(GL_FRAMEBUFFER, 0);
-  // The cursor follows the mouse every frame; over the copy it costs 48 lines.
   // The drawing's own time (llvmpipe sets up every triangle on this thread;
   // some of the rasterizing may still end in the swap).
-  if (redraw && !preview_) fullCost_ = std::chrono::steady_clock::now() - start;
+  if (redraw && lastDraw_ == Renderer::SurfaceDraw::Full) fullCost_ = std::chrono::steady_clock::now() - start;
+  // The cursor follows the mouse every frame; over the copy it costs 48 lines.
   if (scene.view.brush) renderer.drawCursor(*scene.view.brush, camera, x, 0, width, height);
   return redraw;
 }

@@ -8,7 +8,10 @@
 // copy, so moving it re-renders nothing. While the camera moves and a full
 // redraw is slow (> 30 ms: a large mesh on llvmpipe), frames draw the mesh's
 // coarse proxy (render/display_proxy.h); the first frame the camera is still
-// draws the full mesh.
+// draws the full mesh. When only per-face words changed (a stroke's
+// overlay, a local relabeling), only those faces are drawn over the kept
+// surface (Renderer::drawSurface), so showing a stroke's answer costs what
+// the stroke changed, not the mesh.
 #pragma once
 
 #include "render/camera.h"
@@ -34,14 +37,18 @@ class CachedSceneView {
   /// Wall time of the last full (not proxy) redraw and copy on the calling
   /// thread: about what a new labeling costs to show.
   std::chrono::steady_clock::duration fullRedrawCost() const { return fullCost_; }
+  /// How the last redraw drew the surface (a stroke's frames draw only the changed faces).
+  Renderer::SurfaceDraw lastSurfaceDraw() const { return lastDraw_; }
 
  private:
   const GlApi& gl_;
   std::chrono::milliseconds slowRedraw_;
-  std::unique_ptr<GlFramebuffer> target_;
+  std::unique_ptr<GlFramebuffer> surface_;   ///< the surface pass alone (colour + depth), updated in place
+  std::unique_ptr<GlFramebuffer> composed_;  ///< surface + arrows, box, legend: what the window shows
   std::vector<double> key_;  ///< what the cached image shows
   std::vector<double> cameraKey_;  ///< the camera it was drawn with
   bool preview_ = false;     ///< the cached image is the proxy's
+  Renderer::SurfaceDraw lastDraw_ = Renderer::SurfaceDraw::Full;
   std::chrono::steady_clock::duration fullCost_{};
 };
 

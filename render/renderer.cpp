@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdint>
 #include <memory>
 #include <vector>
 
@@ -18,6 +19,9 @@ constexpr double kPi = 3.14159265358979323846;
 /// Layers above this size are drawn through their proxy while the camera
 /// moves (twice the proxy's target, so a proxy always saves most of the work).
 constexpr int kProxyMinFaces = 2 * DisplayProxyOptions{}.targetFaces;
+/// More changed faces than this redraw the whole surface (a stroke changes
+/// a few thousand; a new labeling may change most).
+constexpr size_t kMaxChangedFaces = 50000;
 
 /// Vertex arrays of one drawable triangle set: three unshared vertices per
 /// face, in face order (see shaders/mesh.vert.glsl).
@@ -43,6 +47,7 @@ struct LayerGpu {
   SurfaceGpu full;
   std::unique_ptr<ProxyGpu> proxy;  ///< built on the first moving frame, dropped with the geometry
   GlBufferTexture faceData;
+  std::vector<uint32_t> uploadedWords;  ///< CPU copy of faceData (the partial pass diffs it)
   const TriMesh* mesh = nullptr;
   uint64_t geometryVersion = ~0ull, faceDataVersion = ~0ull, scalarVersion = ~0ull;
   double diagonal = 1.0;
@@ -130,11 +135,11 @@ void syncLayer(LayerGpu& gpu, const SceneLayer& layer) {
   }
   if (newMesh || gpu.faceDataVersion != layer.faceDataVersion) {
     if (layer.faceData.size() == mesh.F.size()) {
-      gpu.faceData.upload(layer.faceData.data(), layer.faceData.size() * sizeof(uint32_t));
+      gpu.uploadedWords = layer.faceData;
     } else {  // missing or stale: no parts, no flags
-      const std::vector<uint32_t> none(mesh.F.size(), kNoPart);
-      gpu.faceData.upload(none.data(), none.size() * sizeof(uint32_t));
+      gpu.uploadedWords.assign(mesh.F.size(), kNoPart);
     }
+    gpu.faceData.upload(gpu.uploadedWords.data(), gpu.uploadedWords.size() * sizeof(uint32_t));
     gpu.faceDataVersion = layer.faceDataVersion;
   }
   if (newMesh || gpu.scalarVersion != layer.scalarVersion) {
@@ -230,7 +235,7 @@ struct Renderer::Impl {
         original(api), deformed(api), pieces(api),
         partColors(api, GL_RGBA32F), partOffsets(api, GL_RGBA32F),
         batchVao(api), batchPositions(api), batchColors(api), batchNormals(api),
-        legendVao(api), legendPositions(api), legendT(api) {}
+        legendVao(api), legendPositions(api), legendT(api), changedIndexBuffer(api) {}
 
   void uploadParts(const std::vector<ScenePart>& parts, float explode, double diagonal) {
     std::vector<float> colors(4 * std::max<size_t>(parts.size(), 1), 0.0f), offsets(colors.size(), 0.0f);
@@ -247,8 +252,8 @@ struct Renderer::Impl {
 
   /// The layer's surface, or its motion proxy when `proxy` is set (seams and
   /// wireframe are off there: the proxy's edges are not the mesh's).
-  void drawSurface(const LayerGpu& gpu, const ProxyGpu* proxy, const Scene& scene, const Camera& camera,
-                   const Eigen::Matrix4f& vp) {
+  void drawSurface(const LayerGpu& gpu, const ProxyGpu* proxy, const std::vector<int>* faces, const Scene& scene,
+                   const Camera& camera, const Eigen::Matrix4f& vp) {
     const ViewSettings& v = scene.view;
     meshProgram.use();
     meshProgram.set("uViewProjection", vp);
@@ -272,7 +277,18 @@ struct Renderer::Impl {
     meshProgram.set("uSourceFace", 3);  // its own unit even when unused: samplers of two types may not share one
     const SurfaceGpu& surface = proxy ? proxy->surface : gpu.full;
     surface.vao.bind();
-    gl.DrawArrays(GL_TRIANGLES, 0, surface.vertexCount);
+    if (!faces) {
+      gl.DrawArrays(GL_TRIANGLES, 0, surface.vertexCount);
+      return;
+    }
+    // Face f's corners are vertices 3f..3f+2; gl_VertexID is the index, so
+    // the shader reads the same face word as in the full pass.
+    std::vector<uint32_t>& indices = changedIndices;
+    indices.clear();
+    for (int f : *faces) indices.insert(indices.end(), {3u * f, 3u * f + 1, 3u * f + 2});
+    changedIndexBuffer.upload(GL_ELEMENT_ARRAY_BUFFER, indices.data(), indices.size() * sizeof(uint32_t),
+                              GL_STREAM_DRAW);
+    gl.DrawElements(GL_TRIANGLES, static_cast<GLsizei>(indices.size()), GL_UNSIGNED_INT, nullptr);
   }
 
   void drawBatch(const LineBatch& batch, GLenum mode, bool lit, const Camera& camera, const Eigen::Matrix4f& vp) {
@@ -318,6 +334,16 @@ struct Renderer::Impl {
   GlVertexArray legendVao;
   GlBuffer legendPositions, legendT;
   LineBatch lines, solids;
+  /// What the framebuffer holds after the last drawSurface that drew the
+  /// full mesh (or changed faces over it): the base of the next partial pass.
+  struct LastSurface {
+    bool valid = false;
+    std::vector<double> key;      ///< surfaceKey of that pass
+    std::vector<uint32_t> words;  ///< the per-face words it showed
+  } lastSurface;
+  std::vector<int> changedFaces;
+  std::vector<uint32_t> changedIndices;
+  GlBuffer changedIndexBuffer;
 };
 
 Renderer::Renderer(const GlApi& gl) : impl_(std::make_unique<Impl>(gl)) {}
@@ -345,41 +371,130 @@ void Renderer::drawCursor(const BrushCursor& brush, const Camera& camera, int x,
 }
 
 bool Renderer::drawScene(const Scene& scene, const Camera& camera, int x, int y, int width, int height, bool moving) {
+  const SurfaceDraw drawn = drawSurface(scene, camera, x, y, width, height, moving, false);
+  drawDecorations(scene, camera, x, y, width, height);
+  return drawn == SurfaceDraw::Proxy;
+}
+
+namespace {
+
+/// The layer drawn for the scene's view settings (pieces, deformed or original).
+struct ActiveLayer {
+  const SceneLayer& layer;
+  const std::vector<ScenePart>& parts;
+};
+
+ActiveLayer activeLayer(const Scene& scene) {
+  const ViewSettings& v = scene.view;
+  if (v.showPieces && scene.pieces.mesh) return {scene.pieces, scene.pieceParts};
+  if (v.showDeformed && scene.deformed.mesh) return {scene.deformed, scene.deformedParts};
+  return {scene.original, scene.parts};
+}
+
+/// Everything but the per-face words that the surface pass's pixels depend
+/// on: equal keys and equal words give equal images.
+std::vector<double> surfaceKey(const Scene& scene, const SceneLayer& layer, const std::vector<ScenePart>& parts,
+                               const Eigen::Matrix4f& vp, const Vec3& eye, const std::array<int, 4>& viewport,
+                               GLint framebuffer) {
+  const ViewSettings& v = scene.view;
+  std::vector<double> k = {double(reinterpret_cast<uintptr_t>(&layer)), double(reinterpret_cast<uintptr_t>(layer.mesh)),
+                           double(layer.geometryVersion), double(layer.scalarVersion), double(layer.closed),
+                           double(framebuffer), double(viewport[0]), double(viewport[1]), double(viewport[2]),
+                           double(viewport[3]), eye.x(), eye.y(), eye.z(), double(v.flatShading), double(v.wireframe),
+                           double(v.seams), double(v.overlays), double(v.violations), double(v.heatMap), v.heatMax,
+                           v.explode, double(v.selectedPart), v.background.x(), v.background.y(), v.background.z()};
+  for (int i = 0; i < 16; ++i) k.push_back(vp.data()[i]);
+  for (const ScenePart& p : parts) k.insert(k.end(), {p.color.x(), p.color.y(), p.color.z()});
+  return k;
+}
+
+}  // namespace
+
+Renderer::SurfaceDraw Renderer::drawSurface(const Scene& scene, const Camera& camera, int x, int y, int width,
+                                            int height, bool moving, bool incremental) {
   Impl& r = *impl_;
   const GlApi& gl = r.gl;
   const ViewSettings& v = scene.view;
-  gl.ClearColor(v.background.x(), v.background.y(), v.background.z(), 1.0f);
+  const auto [layer, parts] = activeLayer(scene);
   gl.Enable(GL_DEPTH_TEST);
-  gl.DepthFunc(GL_LESS);
   gl.DepthMask(GL_TRUE);
   gl.Disable(GL_BLEND);
   gl.Disable(GL_SCISSOR_TEST);
   gl.Disable(GL_CULL_FACE);
-  gl.Clear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
   gl.Viewport(x, y, width, height);
-
-  const bool usePieces = v.showPieces && scene.pieces.mesh;
-  const bool useDeformed = !usePieces && v.showDeformed && scene.deformed.mesh;
-  const SceneLayer& layer = usePieces ? scene.pieces : useDeformed ? scene.deformed : scene.original;
-  if (!layer.mesh || layer.mesh->F.empty()) return false;
-  LayerGpu& gpu = usePieces ? r.pieces : useDeformed ? r.deformed : r.original;
-  syncLayer(gpu, layer);
-  const std::vector<ScenePart>& parts = usePieces ? scene.pieceParts : useDeformed ? scene.deformedParts : scene.parts;
-  r.uploadParts(parts, v.explode, gpu.diagonal);
-
+  const bool empty = !layer.mesh || layer.mesh->F.empty();
+  LayerGpu& gpu = &layer == &scene.pieces ? r.pieces : &layer == &scene.deformed ? r.deformed : r.original;
+  if (!empty) {
+    syncLayer(gpu, layer);
+    r.uploadParts(parts, v.explode, gpu.diagonal);
+  }
   const Eigen::Matrix4f vp = camera.projection(static_cast<double>(width) / std::max(height, 1)) * camera.view();
+  const Vec3 eye = camera.eye();
+  GLint framebuffer = 0;
+  gl.GetIntegerv(GL_FRAMEBUFFER_BINDING, &framebuffer);
+  std::vector<double> key = surfaceKey(scene, layer, parts, vp, eye, {x, y, width, height}, framebuffer);
+  const bool coarse = !empty && moving && layer.mesh->numFaces() > kProxyMinFaces;
+
+  // Only the faces whose word changed (a stroke's overlay, a local move's
+  // labels) are drawn over the image left by the last full pass: same
+  // vertices, same program, so each lands on the depth it had and wins the
+  // GL_LEQUAL test exactly where it is visible. Not with the exploded view
+  // (a face changing part moves) and not for large changes.
+  std::vector<int>& changed = r.changedFaces;
+  changed.clear();
+  bool partial = incremental && !coarse && !empty && r.lastSurface.valid && r.lastSurface.key == key &&
+                 v.explode == 0.0f;
+  const std::vector<uint32_t>& words = gpu.uploadedWords;
+  if (partial) {
+    for (size_t f = 0; f < words.size() && partial; ++f) {
+      if (words[f] == r.lastSurface.words[f]) continue;
+      changed.push_back(static_cast<int>(f));
+      partial = changed.size() <= kMaxChangedFaces;
+    }
+  }
+  if (!partial) {
+    gl.ClearColor(v.background.x(), v.background.y(), v.background.z(), 1.0f);
+    gl.Clear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+  }
+  r.lastSurface.valid = false;
+  if (empty) return SurfaceDraw::Full;
+  if (partial && changed.empty()) {
+    r.lastSurface.valid = true;
+    return SurfaceDraw::ChangedFaces;
+  }
   // A closed surface seen from outside shows only its front faces. Culling
   // the back faces spares llvmpipe half the rasterizing (a 400k-face frame
   // 80 -> 56 ms by a harness on OSMesa). Not in the exploded view, where the
   // parts open up, nor with the eye inside the bounding box.
-  const Vec3 eye = camera.eye();
   const bool eyeOutside = (eye.array() < gpu.box[0].array()).any() || (eye.array() > gpu.box[1].array()).any();
   const bool cull = layer.closed && v.explode == 0.0f && eyeOutside;
   if (cull) gl.Enable(GL_CULL_FACE);
-  const bool coarse = moving && layer.mesh->numFaces() > kProxyMinFaces;
-  r.drawSurface(gpu, coarse ? &syncProxy(gpu, layer, gl) : nullptr, scene, camera, vp);
+  gl.DepthFunc(partial ? GL_LEQUAL : GL_LESS);
+  r.drawSurface(gpu, coarse ? &syncProxy(gpu, layer, gl) : nullptr, partial ? &changed : nullptr, scene, camera, vp);
+  gl.DepthFunc(GL_LESS);
   gl.Disable(GL_CULL_FACE);
+  gl.BindVertexArray(0);
+  gl.UseProgram(0);
+  if (!coarse) {
+    r.lastSurface.valid = true;
+    r.lastSurface.key = std::move(key);
+    r.lastSurface.words = words;
+  }
+  return coarse ? SurfaceDraw::Proxy : partial ? SurfaceDraw::ChangedFaces : SurfaceDraw::Full;
+}
 
+void Renderer::drawDecorations(const Scene& scene, const Camera& camera, int x, int y, int width, int height) {
+  Impl& r = *impl_;
+  const GlApi& gl = r.gl;
+  const ViewSettings& v = scene.view;
+  const auto [layer, parts] = activeLayer(scene);
+  if (!layer.mesh || layer.mesh->F.empty()) return;
+  const LayerGpu& gpu = &layer == &scene.pieces ? r.pieces : &layer == &scene.deformed ? r.deformed : r.original;
+  gl.Viewport(x, y, width, height);
+  gl.Enable(GL_DEPTH_TEST);
+  gl.DepthFunc(GL_LESS);
+  gl.DepthMask(GL_TRUE);
+  const Eigen::Matrix4f vp = camera.projection(static_cast<double>(width) / std::max(height, 1)) * camera.view();
   r.solids.clear();
   r.lines.clear();
   if (v.arrows) {
@@ -398,7 +513,6 @@ bool Renderer::drawScene(const Scene& scene, const Camera& camera, int x, int y,
   if (v.heatMap) r.drawLegend();
   gl.BindVertexArray(0);
   gl.UseProgram(0);
-  return coarse;
 }
 
 }  // namespace parting

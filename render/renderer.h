@@ -35,6 +35,25 @@ class Renderer {
   /// Returns true if it was (the image then is a preview, to redraw once the
   /// camera stops).
   bool drawScene(const Scene& scene, const Camera& camera, int x, int y, int width, int height, bool moving = false);
+
+  /// How drawSurface drew.
+  enum class SurfaceDraw {
+    Full,          ///< cleared and drew the whole mesh
+    Proxy,         ///< cleared and drew the coarse proxy (moving camera)
+    ChangedFaces,  ///< drew only the faces whose per-face word changed, over the last pass
+  };
+  /// The surface pass of drawScene alone: background and mesh, colour and
+  /// depth, no arrows. With `incremental`, when the bound framebuffer is the
+  /// one the last full pass drew into and only per-face words changed since
+  /// (same layer, camera, view settings and part colours, no exploded view,
+  /// at most 50k faces), only those faces are drawn over it: the image equals
+  /// a full pass, at a cost that follows the change, not the mesh. The caller
+  /// must not have drawn into that framebuffer since.
+  SurfaceDraw drawSurface(const Scene& scene, const Camera& camera, int x, int y, int width, int height, bool moving,
+                          bool incremental);
+  /// Arrows, build volume and heat-map legend, depth-tested against the
+  /// surface in the bound framebuffer (drawScene = drawSurface + this).
+  void drawDecorations(const Scene& scene, const Camera& camera, int x, int y, int width, int height);
   /// Only the brush cursor, over what the framebuffer holds: it is drawn
   /// without the depth test (it stays visible where the surface hides part of
   /// the circle), so it needs no depth buffer and can go over a copied frame.

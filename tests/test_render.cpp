@@ -275,6 +275,15 @@ TEST_F(RenderTest, CachedViewRedrawsExactlyWhenTheSceneChanges) {
   drawCached(true);
   drawCached(false);
   s.repack(std::vector<uint8_t>(s.mesh.numFaces(), 1), {});
+  const Image repainted = drawCached(true);
+  EXPECT_EQ(view.lastSurfaceDraw(), Renderer::SurfaceDraw::ChangedFaces) << "only the face words changed";
+  {
+    CachedSceneView fresh(context_->gl());  // a full redraw through the same kind of framebuffer
+    fresh.draw(*renderer_, s.scene, s.camera, x0, w, kH);
+    EXPECT_EQ(repainted.rgba, readFramebuffer(context_->gl(), kW, kH).rgba)
+        << "changed faces drawn over the kept surface must look like a full redraw";
+  }
+  s.repack({}, {});
   drawCached(true);
   s.scene.view.explode = 0.3f;
   const Image noCursor = drawCached(true);
@@ -293,6 +302,52 @@ TEST_F(RenderTest, CachedViewRedrawsExactlyWhenTheSceneChanges) {
   s.scene.view.brush.reset();
   EXPECT_EQ(drawCached(false).rgba, noCursor.rgba);
   EXPECT_NE(sceneKey(s.scene, s.camera, w, kH), sceneKey(s.scene, s.camera, w + 1, kH));
+}
+
+// The partial surface pass: only faces whose word changed are drawn over the
+// last pass, and the image is the one a full pass gives, pixel for pixel;
+// anything else that changed (camera, view, part colours, exploded view)
+// draws the whole surface.
+TEST_F(RenderTest, ChangedFacesDrawnAloneGiveTheFullImage) {
+  SphereScene s;
+  using Draw = Renderer::SurfaceDraw;
+  auto surface = [&](bool incremental) {
+    const Draw d = renderer_->drawSurface(s.scene, s.camera, 0, 0, kW, kH, false, incremental);
+    return std::make_pair(d, readFramebuffer(context_->gl(), kW, kH));
+  };
+  EXPECT_EQ(surface(true).first, Draw::Full) << "nothing to start from";
+  // A stroke's overlay and a local relabeling: faces change part (and their
+  // neighbours' seam bits), others get a painted flag.
+  std::vector<uint8_t> noSeam(s.mesh.numFaces(), 0);
+  for (int f = 0; f < s.mesh.numFaces(); ++f) {
+    const Vec3 c = (s.mesh.V[s.mesh.F[f][0]] + s.mesh.V[s.mesh.F[f][1]] + s.mesh.V[s.mesh.F[f][2]]) / 3.0;
+    if (c.z() > 0.0 && c.z() < 0.35 && c.y() > 0.0) s.facePart[f] = 1;
+    if (c.x() > 0.6) noSeam[f] = 1;
+  }
+  s.repack(noSeam, {});
+  const auto [drawn, partial] = surface(true);
+  EXPECT_EQ(drawn, Draw::ChangedFaces);
+  const auto [redrawn, full] = surface(false);
+  EXPECT_EQ(redrawn, Draw::Full);
+  EXPECT_EQ(partial.rgba, full.rgba);
+  int differs = 0;
+  for (size_t i = 0; i < full.rgba.size(); ++i) differs += partial.rgba[i] != full.rgba[i];
+  EXPECT_EQ(differs, 0);
+  const auto [unchanged, same] = surface(true);
+  EXPECT_EQ(unchanged, Draw::ChangedFaces);
+  EXPECT_EQ(same.rgba, full.rgba);
+
+  s.camera.orbit(3, 0, kH);
+  EXPECT_EQ(surface(true).first, Draw::Full) << "a moved camera";
+  s.scene.parts[1].color = Eigen::Vector3f(0.1f, 0.9f, 0.1f);
+  EXPECT_EQ(surface(true).first, Draw::Full) << "a part colour";
+  s.scene.view.explode = 0.2f;
+  s.repack({}, {});
+  EXPECT_EQ(surface(true).first, Draw::Full) << "the exploded view moves a face that changes part";
+  s.scene.view.explode = 0.0f;
+  surface(true);
+  s.scene.view.overlays = false;
+  EXPECT_EQ(surface(true).first, Draw::Full) << "a view setting";
 }
 
 // SceneLayer::closed culls the back faces (half of llvmpipe's rasterizing):
@@ -434,6 +489,23 @@ TEST_F(RenderTest, LargeMeshFramesAreFastAfterUpload) {
   scene.original.faceDataVersion = newVersion();
   render(scene, s.camera);
   const auto t3 = Clock::now();
+  // A stroke-sized change (~5k faces) through the editor's cached view draws
+  // only those faces, and the image is that of a full redraw.
+  CachedSceneView view(context_->gl());
+  view.draw(*renderer_, scene, s.camera, 0, kW, kH);
+  for (int f = 0; f < 5000; ++f) facePart[(f * 7919) % facePart.size()] ^= 1;
+  scene.original.faceData = packFaceData(topo, facePart, scene.parts, normals, {}, {});
+  scene.original.faceDataVersion = newVersion();
+  const auto t4 = Clock::now();
+  view.draw(*renderer_, scene, s.camera, 0, kW, kH);
+  const Image partial = readFramebuffer(context_->gl(), kW, kH);
+  const auto t5 = Clock::now();
+  EXPECT_EQ(view.lastSurfaceDraw(), Renderer::SurfaceDraw::ChangedFaces);
+  CachedSceneView fresh(context_->gl());
+  fresh.draw(*renderer_, scene, s.camera, 0, kW, kH);
+  EXPECT_EQ(partial.rgba, readFramebuffer(context_->gl(), kW, kH).rgba);
+  std::printf("a stroke-sized change (%d words) drawn alone: %.3f s\n", 5000,
+              std::chrono::duration<double>(t5 - t4).count());
   const double first = std::chrono::duration<double>(t1 - t0).count();
   const double steady = std::chrono::duration<double>(t2 - t1).count() / 3;
   const double relabel = std::chrono::duration<double>(t3 - t2).count();
