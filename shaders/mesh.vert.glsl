@@ -15,6 +15,10 @@ uniform int uProxy;                 // 1: drawing the motion proxy (render/displ
 uniform samplerBuffer uPartOffset;  // per part: xyz offset of the exploded view
 uniform mat4 uViewProjection;
 
+// The partial pass (Renderer::drawSurface) redraws changed faces over the
+// last pass and relies on them landing on exactly the same depth.
+invariant gl_Position;
+
 out vec3 gPosition;
 out vec3 gNormal;
 out float gScalar;
