@@ -101,7 +101,8 @@ class EditorApp : public ScriptHost {
   /// updated labeling latency").
   struct PendingEdit {
     Clock::time_point start;
-    uint64_t constraintsVersion = 0;
+    bool parameter = false;  ///< a parameter edit (λ, ...), not a stroke
+    uint64_t constraintsVersion = 0, optionsVersion = 0;
     std::shared_ptr<const Snapshot> before;  ///< labeling shown when the edit was made
     bool changed = false;
   };
@@ -122,8 +123,10 @@ class EditorApp : public ScriptHost {
   double lastX_ = 0, lastY_ = 0;
   bool dragging_ = false;
   std::optional<PendingEdit> pendingEdit_;
-  std::optional<Clock::time_point> answerToShow_;  ///< start of the edit whose first answer the next frame shows
-  std::vector<float> firstChangeMs_, convergedMs_;
+  std::optional<PendingEdit> answerToShow_;  ///< the edit whose first answer the next frame shows
+  std::vector<float> firstChangeMs_, convergedMs_;                    ///< strokes (and their undo/redo)
+  std::vector<float> parameterFirstChangeMs_, parameterConvergedMs_;  ///< parameter edits
+  uint64_t optionsVersion_ = 0;  ///< of the parameters last sent to the worker
 };
 
 void EditorApp::open(const std::string& path) {
@@ -135,7 +138,7 @@ void EditorApp::open(const std::string& path) {
   }
   brush_.attach(state_);
   worker_.setMesh(state_.mesh);
-  worker_.setOptions(state_.options);
+  worker_.setOptions(state_.options, optionsVersion_);
   worker_.setConstraints(state_.constraints, state_.constraintsVersion);
   if (state_.snapshot && !state_.snapshot->labels.empty()) {
     worker_.restoreLabeling(state_.snapshot->labels, *state_.snapshot->labelDirections);
@@ -221,24 +224,28 @@ void EditorApp::pullSnapshot() {
 }
 
 void EditorApp::trackEditLatency(const Snapshot& snap) {
-  if (!pendingEdit_ || snap.constraintsVersion != pendingEdit_->constraintsVersion) return;
+  if (!pendingEdit_ || snap.constraintsVersion != pendingEdit_->constraintsVersion ||
+      snap.optionsVersion != pendingEdit_->optionsVersion)
+    return;
   const Snapshot* before = pendingEdit_->before.get();
   if (!pendingEdit_->changed && before && snap.labels != before->labels) {
     pendingEdit_->changed = true;
-    answerToShow_ = pendingEdit_->start;  // timed when the frame showing it is presented
+    answerToShow_ = *pendingEdit_;  // timed when the frame showing it is presented
   }
   if (snap.converged) {
-    convergedMs_.push_back(std::chrono::duration<float, std::milli>(Clock::now() - pendingEdit_->start).count());
+    const float ms = std::chrono::duration<float, std::milli>(Clock::now() - pendingEdit_->start).count();
+    (pendingEdit_->parameter ? parameterConvergedMs_ : convergedMs_).push_back(ms);
     pendingEdit_.reset();
   }
 }
 
 void EditorApp::handleRequests() {
   EditorRequests& r = state_.requests;
-  // Constraint edits only: a parameter edit keeps the constraints' version, so
-  // a stale "converged" snapshot could not be told from the new one.
-  if (r.constraintsChanged) {
-    pendingEdit_ = PendingEdit{Clock::now(), state_.constraintsVersion, state_.snapshot, false};
+  // Snapshots echo both versions, so a stale "converged" one is never taken for the edit's.
+  if (r.optionsChanged) optionsVersion_ = newVersion();
+  if (r.constraintsChanged || r.optionsChanged) {
+    pendingEdit_ = PendingEdit{Clock::now(), !r.constraintsChanged, state_.constraintsVersion, optionsVersion_,
+                               state_.snapshot, false};
   }
   auto guarded = [&](const char* what, const std::function<void()>& f) {
     try {
@@ -256,10 +263,9 @@ void EditorApp::handleRequests() {
       logMessage(state_, LogEntry::Level::Info, "saved session " + r.saveSession);
     });
   }
-  if (r.optionsChanged) worker_.setOptions(state_.options);
+  if (r.optionsChanged) worker_.setOptions(state_.options, optionsVersion_, true);
   // Continue from the current labeling (no restart), in the same edit as the constraints.
   if (r.constraintsChanged) worker_.setConstraints(state_.constraints, state_.constraintsVersion, true);
-  if (r.optionsChanged) worker_.run();
   if (r.restart) worker_.restart();
   if (r.run) worker_.run();
   if (r.stop) worker_.stop();
@@ -372,7 +378,8 @@ int EditorApp::run(const std::string& frameLog) {
     handleRequests();
     drawFrame();
     if (answerToShow_) {
-      firstChangeMs_.push_back(std::chrono::duration<float, std::milli>(Clock::now() - *answerToShow_).count());
+      const float ms = std::chrono::duration<float, std::milli>(Clock::now() - answerToShow_->start).count();
+      (answerToShow_->parameter ? parameterFirstChangeMs_ : firstChangeMs_).push_back(ms);
       answerToShow_.reset();
     }
     const float ms = std::chrono::duration<float, std::milli>(Clock::now() - t0).count();
@@ -407,7 +414,9 @@ int EditorApp::run(const std::string& frameLog) {
         << ", \"orbit_frames\": " << orbit.size() << ", \"orbit_p50_ms\": " << orbitAt(0.5)
         << ", \"orbit_p99_ms\": " << orbitAt(0.99) << ", \"orbit_max_ms\": " << (orbit.empty() ? 0.0f : orbit.back())
         << ", \"edit_first_change_ms\": " << jsonArray(firstChangeMs_)
-        << ", \"edit_converged_ms\": " << jsonArray(convergedMs_) << "}\n";
+        << ", \"edit_converged_ms\": " << jsonArray(convergedMs_)
+        << ", \"parameter_first_change_ms\": " << jsonArray(parameterFirstChangeMs_)
+        << ", \"parameter_converged_ms\": " << jsonArray(parameterConvergedMs_) << "}\n";
   }
   if (script_ && script_->failed()) {
     std::fprintf(stderr, "parting: %s\n", script_->error().c_str());

@@ -17,7 +17,9 @@ struct EditorArgs {
   /// worker must never block; "cpu_p99_ms" is the UI thread's CPU time per frame;
   /// "edit_first_change_ms" / "edit_converged_ms" list, per stroke (or undo/redo
   /// of one), the time until a frame showing a changed labeling was presented
-  /// and until the worker converged for the new constraints; "orbit_*" the
+  /// and until the worker converged for the new constraints;
+  /// "parameter_first_change_ms" / "parameter_converged_ms" the same for
+  /// parameter edits (λ, γ, ...); "orbit_*" the
   /// frames drawn while a script's `orbit` turned the camera.
   std::string frameLog;
   int width = 1600;                         ///< window size, screen pixels

@@ -30,6 +30,7 @@ std::shared_ptr<const Snapshot> SnapshotChannel::latest() const {
 struct OptimizationWorker::Pending {
   std::optional<std::shared_ptr<const PreparedMesh>> mesh;
   std::optional<PipelineOptions> options;
+  uint64_t optionsVersion = 0;
   std::optional<std::pair<UserConstraints, uint64_t>> constraints;
   std::optional<std::pair<std::vector<int>, std::vector<Vec3>>> restore;
   std::optional<std::string> exportDir;
@@ -45,7 +46,7 @@ struct OptimizationWorker::State {
   PipelineOptions options;
   bool haveOptions = false;
   UserConstraints constraints;
-  uint64_t constraintsVersion = 0;
+  uint64_t constraintsVersion = 0, optionsVersion = 0;
   std::vector<Vec3> directions;
   std::shared_ptr<const std::vector<CandidateSet>> sets;
   std::shared_ptr<const std::vector<Vec3>> setDirections;
@@ -113,8 +114,14 @@ void OptimizationWorker::post(const std::function<void(Pending&)>& edit, bool ca
 void OptimizationWorker::setMesh(std::shared_ptr<const PreparedMesh> mesh) {
   post([&](Pending& p) { p = Pending{}, p.mesh = std::move(mesh); }, true);
 }
-void OptimizationWorker::setOptions(const PipelineOptions& options) {
-  post([&](Pending& p) { p.options = options; }, true);
+void OptimizationWorker::setOptions(const PipelineOptions& options, uint64_t version, bool run) {
+  post(
+      [&](Pending& p) {
+        p.options = options;
+        p.optionsVersion = version;
+        if (run) p.run = true, p.stop = false;
+      },
+      true);
 }
 void OptimizationWorker::setConstraints(const UserConstraints& constraints, uint64_t version, bool run) {
   post(
@@ -229,6 +236,7 @@ void OptimizationWorker::loop() {
     snap->pieces = s.pieces;
     snap->piecesStale = s.piecesStale;
     snap->constraintsVersion = s.constraintsVersion;
+    snap->optionsVersion = s.optionsVersion;
     snap->messages.assign(s.messages.begin(), s.messages.end());
     snap->stageSeconds = s.stageSeconds;
     channel_.publish(std::move(snap));
@@ -266,6 +274,7 @@ void OptimizationWorker::loop() {
     if (p.options) {
       const PipelineOptions before = s.options;
       s.options = *p.options;
+      s.optionsVersion = p.optionsVersion;
       if (!s.haveOptions || setsAffected(before, s.options)) {
         if (s.haveOptions && s.sets) s.log(LogEntry::Level::Info, "parameters changed: recomputing the candidate sets");
         s.needSets = s.mesh != nullptr;

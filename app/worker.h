@@ -50,7 +50,9 @@ class OptimizationWorker {
 
   // Edits (thread-safe, return at once; the latest of each kind wins).
   void setMesh(std::shared_ptr<const PreparedMesh> mesh);
-  void setOptions(const PipelineOptions& options);
+  /// New parameters, with the caller's version of them (echoed in the
+  /// snapshots); `run` as for setConstraints.
+  void setOptions(const PipelineOptions& options, uint64_t version = 0, bool run = false);
   /// New painted constraints; `run` also continues the optimization from the
   /// current labeling, in the same edit (the worker never acts on the
   /// constraints alone first: a 400k-face feasibility check would go first).

@@ -369,6 +369,8 @@ TEST(EditorXvfb, ScriptedStrokeAcrossASeam) {
   std::printf("editor frames: %s\n", frames.dump().c_str());
   EXPECT_GT(frames["frames"].get<int>(), 10);
   EXPECT_GT(frames["orbit_frames"].get<int>(), 2) << "the orbit turns the camera over several frames";
+  EXPECT_EQ(frames["edit_converged_ms"].size(), 1u) << "one stroke";
+  EXPECT_GE(frames["parameter_converged_ms"].size(), 1u) << "the parameter edits converged";
   // The UI thread's own work (CPU time) stays far below a frame budget while
   // the worker runs. Wall times (without GL, and whole frames including
   // llvmpipe's rasterization) are asserted only when the machine is not

@@ -70,6 +70,7 @@ struct Snapshot {
   std::shared_ptr<const PiecesDisplay> pieces;  ///< the process's solids of the latest deformation, may be null
   bool piecesStale = false;           ///< `pieces` predate the latest deformation or option change
   uint64_t constraintsVersion = 0;    ///< version of the constraints `labels` was optimized for
+  uint64_t optionsVersion = 0;        ///< version of the parameters it was optimized for (the editor's count)
   std::vector<LogEntry> messages;     ///< the worker's recent messages, newest last (bounded)
   double stageSeconds = 0.0;          ///< wall time of the last finished stage
 };
