@@ -340,6 +340,20 @@ struct Renderer::Impl {
     bool valid = false;
     std::vector<double> key;      ///< surfaceKey of that pass
     std::vector<uint32_t> words;  ///< the per-face words it showed
+
+    /// True if only per-face words differ from this pass (same key), and at
+    /// most kMaxChangedFaces of them; `changed` gets those faces.
+    bool changedFaces(const std::vector<double>& now, const std::vector<uint32_t>& nowWords,
+                      std::vector<int>& changed) const {
+      changed.clear();
+      if (!valid || key != now || words.size() != nowWords.size()) return false;
+      for (size_t f = 0; f < words.size(); ++f) {
+        if (words[f] == nowWords[f]) continue;
+        if (changed.size() == kMaxChangedFaces) return false;
+        changed.push_back(static_cast<int>(f));
+      }
+      return true;
+    }
   } lastSurface;
   std::vector<int> changedFaces;
   std::vector<uint32_t> changedIndices;
@@ -440,18 +454,10 @@ Renderer::SurfaceDraw Renderer::drawSurface(const Scene& scene, const Camera& ca
   // vertices, same program, so each lands on the depth it had and wins the
   // GL_LEQUAL test exactly where it is visible. Not with the exploded view
   // (a face changing part moves) and not for large changes.
-  std::vector<int>& changed = r.changedFaces;
-  changed.clear();
-  bool partial = incremental && !coarse && !empty && r.lastSurface.valid && r.lastSurface.key == key &&
-                 v.explode == 0.0f;
   const std::vector<uint32_t>& words = gpu.uploadedWords;
-  if (partial) {
-    for (size_t f = 0; f < words.size() && partial; ++f) {
-      if (words[f] == r.lastSurface.words[f]) continue;
-      changed.push_back(static_cast<int>(f));
-      partial = changed.size() <= kMaxChangedFaces;
-    }
-  }
+  std::vector<int>& changed = r.changedFaces;
+  const bool partial = incremental && !coarse && !empty && v.explode == 0.0f &&
+                       r.lastSurface.changedFaces(key, words, changed);
   if (!partial) {
     gl.ClearColor(v.background.x(), v.background.y(), v.background.z(), 1.0f);
     gl.Clear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
