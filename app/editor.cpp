@@ -228,7 +228,8 @@ void EditorApp::trackEditLatency(const Snapshot& snap) {
       snap.optionsVersion != pendingEdit_->optionsVersion)
     return;
   const Snapshot* before = pendingEdit_->before.get();
-  if (!pendingEdit_->changed && before && snap.labels != before->labels) {
+  // An empty labeling (sets being recomputed) is not shown: the old one stays on screen.
+  if (!pendingEdit_->changed && before && !snap.labels.empty() && snap.labels != before->labels) {
     pendingEdit_->changed = true;
     answerToShow_ = *pendingEdit_;  // timed when the frame showing it is presented
   }

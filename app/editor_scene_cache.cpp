@@ -36,13 +36,16 @@ std::vector<double> sceneKey(const Scene& scene, const Camera& camera, int width
   const ViewSettings& v = scene.view;
   k.insert(k.end(), {double(v.flatShading), double(v.wireframe), double(v.seams), double(v.arrows),
                      double(v.overlays), double(v.violations), double(v.heatMap), v.heatMax, double(v.showDeformed),
+                     double(v.showPieces),
                      v.explode, double(v.selectedPart), v.background.x(), v.background.y(), v.background.z()});
   k.push_back(v.buildVolume.has_value());
   if (v.buildVolume) push(k, *v.buildVolume);
   pushLayer(k, scene.original);
   pushLayer(k, scene.deformed);
+  pushLayer(k, scene.pieces);
   pushParts(k, scene.parts);
   pushParts(k, scene.deformedParts);
+  pushParts(k, scene.pieceParts);
   return k;
 }
 

@@ -53,6 +53,7 @@ struct OptimizationWorker::State {
   std::unique_ptr<AlphaExpansionSolver> solver;
   std::optional<std::pair<std::vector<int>, std::shared_ptr<const std::vector<Vec3>>>> restore;
   bool needSets = false, running = false, converged = false, needDeform = false, randomStart = true;
+  bool deformAsked = false;  ///< the user asked for the deformation (not the one after convergence)
   bool checkFeasibility = false;
   std::optional<std::string> exportDir;
   std::shared_ptr<const DeformedResult> deformed;
@@ -281,6 +282,7 @@ void OptimizationWorker::loop() {
         s.solver.reset();
         s.sets.reset();
         s.randomStart = true;
+        s.converged = false;  // a snapshot of the new options must not say converged
       } else if (s.solver && before.lambda != s.options.lambda) {
         s.solver->setLambda(s.options.lambda);  // Sec 5.3: continue from the current labeling
         s.converged = false;
@@ -316,7 +318,7 @@ void OptimizationWorker::loop() {
     }
     if (p.run) s.running = true;
     if (p.stop) s.running = s.needPieces = false;
-    if (p.deform) s.needDeform = true;
+    if (p.deform) s.needDeform = s.deformAsked = true;
     if (p.pieces) s.wantPieces = true, s.needPieces = !s.pieces || s.piecesStale;  // current ones are kept
     if (p.stopPieces) s.needPieces = s.wantPieces = false;
     if (p.exportDir) s.exportDir = p.exportDir;
@@ -407,7 +409,7 @@ void OptimizationWorker::loop() {
     });
     s.deformedLabels = std::move(labels);
     s.deformedDisplay = std::make_shared<const DeformedDisplay>(makeDeformedDisplay(*s.deformed, minFacing(s.options)));
-    s.needDeform = false;
+    s.needDeform = s.deformAsked = false;
     s.stage = s.converged ? "converged" : "idle";
     s.log(LogEntry::Level::Info, "deformed: " + std::to_string(s.deformed->violatingBefore) + " -> " +
                                      std::to_string(s.deformed->violatingAfterArap) + " faces violate (C1), " +
@@ -523,7 +525,11 @@ void OptimizationWorker::loop() {
         try {
           deformNow(deformProgress);
         } catch (const Cancelled&) {
+          // The convergence of the edited problem asks again (not if hard
+          // terms remain, nor after a stop); a deformation the user asked for
+          // runs again as soon as nothing else is to be done.
           s.stage = "cancelled";
+          s.needDeform = s.deformAsked;
           s.log(LogEntry::Level::Info, "deformation stopped by an edit: it runs again when the labeling settles");
         }
       } else if (s.exportDir) {

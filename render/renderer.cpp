@@ -481,7 +481,7 @@ Renderer::SurfaceDraw Renderer::drawSurface(const Scene& scene, const Camera& ca
   gl.Disable(GL_CULL_FACE);
   gl.BindVertexArray(0);
   gl.UseProgram(0);
-  if (!coarse) {
+  if (!coarse && incremental) {  // drawScene goes on to draw arrows into the same framebuffer: no base
     r.lastSurface.valid = true;
     r.lastSurface.key = std::move(key);
     r.lastSurface.words = words;

@@ -304,6 +304,32 @@ TEST(Worker, AStrokeStopsTheDeformationWhichRunsAgainAfterIt) {
   EXPECT_EQ(snap->deformed->facePart, snap->parts->facePart) << "the deformation is of the new labeling";
 }
 
+// A stroke that cannot be met, made while the settled labeling deforms:
+// the deformation stops and does not run for the infeasible labeling.
+TEST(Worker, AnInfeasibleStrokeStopsTheDeformationForGood) {
+  const auto mesh = prepared(makeDefaultModel());
+  OptimizationWorker worker;
+  worker.setMesh(mesh);
+  PipelineOptions o = fastOptions();
+  o.arapIterations = 100;
+  worker.setOptions(o);
+  UserConstraints c;
+  c.resize(mesh->unit.numFaces());
+  worker.setConstraints(c, 1, true);
+  const auto start = Clock::now();
+  while (worker.latest()->stage != "deform" && std::chrono::duration<double>(Clock::now() - start).count() < 120)
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  ASSERT_EQ(worker.latest()->stage, "deform");
+  c.noSeam.assign(c.noSeam.size(), 1);  // no seam anywhere: no candidate set holds the whole torus
+  worker.setConstraints(c, 2, true);
+  const auto snap = waitConverged(worker, 2, 120);
+  ASSERT_TRUE(snap);
+  EXPECT_GT(snap->energy.hard, 0);
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  EXPECT_FALSE(worker.latest()->deformed) << "the infeasible labeling must not be deformed";
+  EXPECT_TRUE(worker.idle());
+}
+
 // ---- the real editor under Xvfb --------------------------------------------
 
 /// Runs this test binary again under xvfb-run with a filter, returns its exit code.

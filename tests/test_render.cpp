@@ -302,6 +302,15 @@ TEST_F(RenderTest, CachedViewRedrawsExactlyWhenTheSceneChanges) {
   s.scene.view.brush.reset();
   EXPECT_EQ(drawCached(false).rgba, noCursor.rgba);
   EXPECT_NE(sceneKey(s.scene, s.camera, w, kH), sceneKey(s.scene, s.camera, w + 1, kH));
+  // The pieces view is part of the image too.
+  const std::vector<double> surfaceView = sceneKey(s.scene, s.camera, w, kH);
+  s.scene.view.showPieces = true;
+  EXPECT_NE(sceneKey(s.scene, s.camera, w, kH), surfaceView);
+  s.scene.pieces.mesh = &s.mesh;
+  s.scene.pieces.geometryVersion = newVersion();
+  const std::vector<double> piecesView = sceneKey(s.scene, s.camera, w, kH);
+  s.scene.pieceParts = s.scene.parts;
+  EXPECT_NE(sceneKey(s.scene, s.camera, w, kH), piecesView);
 }
 
 // The partial surface pass: only faces whose word changed are drawn over the
@@ -333,6 +342,7 @@ TEST_F(RenderTest, ChangedFacesDrawnAloneGiveTheFullImage) {
   int differs = 0;
   for (size_t i = 0; i < full.rgba.size(); ++i) differs += partial.rgba[i] != full.rgba[i];
   EXPECT_EQ(differs, 0);
+  EXPECT_EQ(surface(true).first, Draw::Full) << "a pass of drawScene (arrows drawn over it) is no base";
   const auto [unchanged, same] = surface(true);
   EXPECT_EQ(unchanged, Draw::ChangedFaces);
   EXPECT_EQ(same.rgba, full.rgba);
