@@ -16,4 +16,4 @@ add_custom_command(
 file(GLOB PARTING_RENDER_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_library(parting_render STATIC ${PARTING_RENDER_SOURCES} ${PARTING_SHADER_CPP})
 target_compile_options(parting_render PRIVATE -Wall -Wextra)
-target_link_libraries(parting_render PUBLIC parting_core)
+target_link_libraries(parting_render PUBLIC parting_core PRIVATE TBB::tbb)

@@ -1,5 +1,8 @@
 #include "render/scene.h"
 
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
 #include <algorithm>
 #include <atomic>
 #include <cmath>
@@ -17,22 +20,27 @@ std::vector<uint32_t> packFaceData(const MeshTopology& topo, const std::vector<i
                                    double minFacing) {
   const size_t n = topo.faceNeighbors.size();
   std::vector<uint32_t> data(n, kNoPart);
-  for (size_t f = 0; f < n; ++f) {
+  auto word = [&](size_t f) {
     const int p = f < facePart.size() ? facePart[f] : -1;
-    uint32_t word = (p >= 0 && p < static_cast<int>(kNoPart)) ? static_cast<uint32_t>(p) : kNoPart;
+    uint32_t w = (p >= 0 && p < static_cast<int>(kNoPart)) ? static_cast<uint32_t>(p) : kNoPart;
     for (int k = 0; k < 3; ++k) {
       const int g = topo.faceNeighbors[f][k];
-      if (g >= 0 && p >= 0 && facePart[g] != p) word |= kFaceSeam0 << k;
+      if (g >= 0 && p >= 0 && facePart[g] != p) w |= kFaceSeam0 << k;
     }
     // (C1): d^T n_t >= 0 for every face of the part (Sec 3); Eq. 17 for printing.
     if (p >= 0 && p < static_cast<int>(parts.size()) && f < normals.size() &&
         parts[p].direction.dot(normals[f]) < minFacing) {
-      word |= kFaceViolating;
+      w |= kFaceViolating;
     }
-    if (f < noSeam.size() && noSeam[f]) word |= kFaceNoSeam;
-    if (f < noDeform.size() && noDeform[f]) word |= kFaceNoDeform;
-    data[f] = word;
-  }
+    if (f < noSeam.size() && noSeam[f]) w |= kFaceNoSeam;
+    if (f < noDeform.size() && noDeform[f]) w |= kFaceNoDeform;
+    return w;
+  };
+  // Each face's word is its own: blocks in parallel (the UI thread packs
+  // every labeling it shows; ~10 ms at 400k faces on one core).
+  tbb::parallel_for(tbb::blocked_range<size_t>(0, n, 16384), [&](const tbb::blocked_range<size_t>& range) {
+    for (size_t f = range.begin(); f < range.end(); ++f) data[f] = word(f);
+  });
   return data;
 }
 
@@ -74,14 +82,17 @@ std::vector<ScenePart> makeSceneParts(const TriMesh& mesh, const std::vector<int
   std::vector<double> area(directions.size(), 0.0);
   std::vector<Vec3> sum(directions.size(), Vec3::Zero());
   std::vector<double> top(directions.size(), -1e300);
+  std::vector<Vec3> unit(directions.size());
+  for (size_t p = 0; p < directions.size(); ++p) unit[p] = directions[p].normalized();
   for (int f = 0; f < mesh.numFaces() && f < static_cast<int>(facePart.size()); ++f) {
     const int p = facePart[f];
     if (p < 0 || p >= static_cast<int>(parts.size())) continue;
-    const double a = faceArea(mesh, f);
     const Face& t = mesh.F[f];
-    sum[p] += a * (mesh.V[t[0]] + mesh.V[t[1]] + mesh.V[t[2]]) / 3.0;
-    area[p] += a;
-    for (int k = 0; k < 3; ++k) top[p] = std::max(top[p], directions[p].normalized().dot(mesh.V[t[k]]));
+    const Vec3 &a = mesh.V[t[0]], &b = mesh.V[t[1]], &c = mesh.V[t[2]];
+    const double w = 0.5 * (b - a).cross(c - a).norm();
+    sum[p] += w * (a + b + c) / 3.0;
+    area[p] += w;
+    top[p] = std::max({top[p], unit[p].dot(a), unit[p].dot(b), unit[p].dot(c)});
   }
   for (size_t p = 0; p < parts.size(); ++p) {
     parts[p].direction = directions[p].normalized();
