@@ -94,8 +94,8 @@ class EditorApp : public ScriptHost {
   void drawFrame();
   void trackEditLatency(const Snapshot& snap);
 
-  /// Response to one constraint edit (stroke, undo, redo), for the frame
-  /// log: time until a frame showing a changed labeling is presented (the
+  /// Response to one edit (a stroke, its undo or redo, or a parameter
+  /// change), for the frame log: time until a frame showing a changed labeling is presented (the
   /// edit's start to the end of that frame's swap) and until the worker
   /// has converged for the edited problem (the deliverable "stroke ->
   /// updated labeling latency").
