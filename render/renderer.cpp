@@ -226,6 +226,18 @@ Vec3 explodeOffset(const ScenePart& part, float explode, double diagonal) {
   return part.direction * (static_cast<double>(explode) * 0.5 * diagonal);
 }
 
+namespace {
+
+/// The layer drawn for the scene's view settings (pieces, deformed or
+/// original), its parts and its GPU copy.
+struct ActiveLayer {
+  const SceneLayer& layer;
+  const std::vector<ScenePart>& parts;
+  LayerGpu& gpu;
+};
+
+}  // namespace
+
 struct Renderer::Impl {
   explicit Impl(const GlApi& api)
       : gl(api),
@@ -328,6 +340,13 @@ struct Renderer::Impl {
   const GlApi& gl;
   GlProgram meshProgram, lineProgram, legendProgram;
   LayerGpu original, deformed, pieces;
+
+  ActiveLayer active(const Scene& scene) {
+    const ViewSettings& v = scene.view;
+    if (v.showPieces && scene.pieces.mesh) return {scene.pieces, scene.pieceParts, pieces};
+    if (v.showDeformed && scene.deformed.mesh) return {scene.deformed, scene.deformedParts, deformed};
+    return {scene.original, scene.parts, original};
+  }
   GlBufferTexture partColors, partOffsets;
   GlVertexArray batchVao;
   GlBuffer batchPositions, batchColors, batchNormals;
@@ -392,19 +411,6 @@ bool Renderer::drawScene(const Scene& scene, const Camera& camera, int x, int y,
 
 namespace {
 
-/// The layer drawn for the scene's view settings (pieces, deformed or original).
-struct ActiveLayer {
-  const SceneLayer& layer;
-  const std::vector<ScenePart>& parts;
-};
-
-ActiveLayer activeLayer(const Scene& scene) {
-  const ViewSettings& v = scene.view;
-  if (v.showPieces && scene.pieces.mesh) return {scene.pieces, scene.pieceParts};
-  if (v.showDeformed && scene.deformed.mesh) return {scene.deformed, scene.deformedParts};
-  return {scene.original, scene.parts};
-}
-
 /// Everything but the per-face words that the surface pass's pixels depend
 /// on: equal keys and equal words give equal images.
 std::vector<double> surfaceKey(const Scene& scene, const SceneLayer& layer, const std::vector<ScenePart>& parts,
@@ -429,7 +435,7 @@ Renderer::SurfaceDraw Renderer::drawSurface(const Scene& scene, const Camera& ca
   Impl& r = *impl_;
   const GlApi& gl = r.gl;
   const ViewSettings& v = scene.view;
-  const auto [layer, parts] = activeLayer(scene);
+  const auto [layer, parts, gpu] = r.active(scene);
   gl.Enable(GL_DEPTH_TEST);
   gl.DepthMask(GL_TRUE);
   gl.Disable(GL_BLEND);
@@ -437,7 +443,6 @@ Renderer::SurfaceDraw Renderer::drawSurface(const Scene& scene, const Camera& ca
   gl.Disable(GL_CULL_FACE);
   gl.Viewport(x, y, width, height);
   const bool empty = !layer.mesh || layer.mesh->F.empty();
-  LayerGpu& gpu = &layer == &scene.pieces ? r.pieces : &layer == &scene.deformed ? r.deformed : r.original;
   if (!empty) {
     syncLayer(gpu, layer);
     r.uploadParts(parts, v.explode, gpu.diagonal);
@@ -493,9 +498,8 @@ void Renderer::drawDecorations(const Scene& scene, const Camera& camera, int x, 
   Impl& r = *impl_;
   const GlApi& gl = r.gl;
   const ViewSettings& v = scene.view;
-  const auto [layer, parts] = activeLayer(scene);
+  const auto [layer, parts, gpu] = r.active(scene);
   if (!layer.mesh || layer.mesh->F.empty()) return;
-  const LayerGpu& gpu = &layer == &scene.pieces ? r.pieces : &layer == &scene.deformed ? r.deformed : r.original;
   gl.Viewport(x, y, width, height);
   gl.Enable(GL_DEPTH_TEST);
   gl.DepthFunc(GL_LESS);
