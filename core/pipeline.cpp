@@ -7,6 +7,7 @@
 #include "core/directions.h"
 #include "core/height_field_remesh.h"
 #include "core/occlusion.h"
+#include "core/set_repair.h"
 
 #include <algorithm>
 #include <chrono>
@@ -99,85 +100,6 @@ std::vector<int> partsToRepair(const DeformedResult& d, double maxDeviation) {
   std::sort(bad.begin(), bad.end());
   bad.erase(std::unique(bad.begin(), bad.end()), bad.end());
   return bad;
-}
-
-// Takes the flipped faces of the given parts (the gamma-relaxation's absorbed
-// faces, Sec 4.1, that the deformation could not fix) out of every set whose
-// direction is within 60 degrees of their part's: neighbouring directions
-// absorb the same fold, and taking the faces out of the part's own set only
-// moves the fold to the next label (spot, 200 directions: 3.5% after 3 rounds,
-// 3.05% after 10; with 60 degrees 1.27% after 3, 10 parts instead of 6; out
-// of every set, bimba went from 8 parts to 24). A face keeps its last entry.
-// Occlusion flags stay as they are: fewer faces can only occlude less, so they
-// remain conservative (Eq. 7). Returns the number of entries taken out.
-int64_t removeFlippedEntries(std::vector<CandidateSet>& sets, const DeformedResult& d,
-                             const std::vector<int>& badParts, const std::vector<double>& areas) {
-  constexpr double kCosNeighbourhood = 0.5;  // cos 60 degrees
-  const int nf = static_cast<int>(d.facePart.size());
-  std::vector<char> take(nf, 0);
-  for (const int p : badParts) {
-    const CandidateSet& own = sets[d.parts[p].label];
-    for (size_t i = 0; i < own.faces.size(); ++i)
-      if ((own.flags[i] & kFlipped) && d.facePart[own.faces[i]] == p) take[own.faces[i]] = 1;
-  }
-  std::vector<int> membership(nf, 0);
-  for (const CandidateSet& s : sets)
-    for (const int f : s.faces) ++membership[f];
-  int64_t removed = 0;
-  for (CandidateSet& s : sets) {
-    CandidateSet kept;
-    kept.direction = s.direction;
-    for (size_t i = 0; i < s.faces.size(); ++i) {
-      const int f = s.faces[i];
-      const bool out = take[f] && (s.flags[i] & kFlipped) && membership[f] > 1 &&
-                       d.parts[d.facePart[f]].direction.dot(s.direction) >= kCosNeighbourhood;
-      if (out) {
-        --membership[f];
-        ++removed;
-        continue;
-      }
-      kept.faces.push_back(f);
-      kept.flags.push_back(s.flags[i]);
-      kept.area += areas[f];
-    }
-    if (kept.faces.size() != s.faces.size()) s = std::move(kept);
-  }
-  return removed;
-}
-
-// Labels for `sets` close to `labels`: a face whose entry was removed takes a
-// neighbour's label that contains it, seam-free there if possible, else the
-// first set that contains it without a flag, else any.
-std::vector<int> relabelRemoved(const MeshTopology& topo, const std::vector<CandidateSet>& sets,
-                                std::vector<int> labels) {
-  const auto entry = [&](int l, int f) -> int {
-    const std::vector<int>& faces = sets[l].faces;
-    const auto it = std::lower_bound(faces.begin(), faces.end(), f);
-    return it != faces.end() && *it == f ? static_cast<int>(it - faces.begin()) : -1;
-  };
-  std::vector<int> pending;
-  std::vector<char> isPending(labels.size(), 0);
-  for (size_t f = 0; f < labels.size(); ++f)
-    if (entry(labels[f], static_cast<int>(f)) < 0) pending.push_back(static_cast<int>(f)), isPending[f] = 1;
-  if (pending.empty()) return labels;
-  std::vector<std::vector<std::pair<int, uint8_t>>> options(labels.size());  // only for pending faces
-  for (size_t l = 0; l < sets.size(); ++l)
-    for (size_t i = 0; i < sets[l].faces.size(); ++i)
-      if (isPending[sets[l].faces[i]]) options[sets[l].faces[i]].emplace_back(static_cast<int>(l), sets[l].flags[i]);
-  for (const int f : pending) {
-    int best = -1, bestScore = -1;
-    for (const auto& [l, flag] : options[f]) {
-      bool neighbour = false;
-      for (const int e : topo.faceEdges[f]) {
-        const int g = topo.otherFace(e, f);
-        neighbour = neighbour || (g >= 0 && labels[g] == l);
-      }
-      const int score = 2 * (flag == 0) + neighbour;
-      if (score > bestScore) best = l, bestScore = score;
-    }
-    labels[f] = best;  // every removed entry left the face in another set
-  }
-  return labels;
 }
 
 }  // namespace
@@ -520,11 +442,13 @@ void repairFailingParts(const PreparedMesh& mesh, const UserConstraints& constra
   // labels under which they face forward: more parts where the shape needs
   // them, instead of a smaller gamma or a d.n cut-off that adds parts on
   // every mesh. The search continues from the current labeling.
+  std::vector<char> takenBefore;  // faces an earlier round took (removeFlippedEntries)
   for (int round = 0; round < options.repairRounds; ++round) {
     const std::vector<int> bad = partsToRepair(r.deformed, options.maxPartDeviation);
     if (bad.empty()) return;
     std::vector<CandidateSet> sets = r.sets;
-    const int64_t removed = removeFlippedEntries(sets, r.deformed, bad, mesh.areas);
+    const int64_t removed =
+        removeFlippedEntries(sets, r.deformed.parts, r.deformed.facePart, bad, mesh.areas, takenBefore);
     if (removed == 0) return;
     progress.report("repair", double(round + 1) / options.repairRounds);
     if (!resegment(mesh, constraints, options, std::move(sets), round, "segmentation (repair)", progress, r)) return;
