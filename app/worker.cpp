@@ -65,6 +65,14 @@ struct OptimizationWorker::State {
   bool piecesStale = false;
   std::shared_ptr<const PiecesDisplay> pieces;
   int64_t expansions = 0;
+  // Label removal (AlphaExpansionSolver::tryRemoveLabel), one trial per pass
+  // of the loop so that an edit is taken between trials and cancels the one
+  // running. An expansion drops a label only when all its faces switch to one
+  // alpha, so the editor's live search tries removals as the CLI's search
+  // does (Sec 5.2's label costs): at convergence, and first after λ rises.
+  std::vector<int> removalQueue;     ///< labels still to try, smallest first
+  bool removalSettles = false;       ///< the queue was filled at convergence: emptied in vain, the search is settled
+  std::vector<int> removalFailedAt;  ///< a labeling whose every trial failed (not tried again at its convergence)
   std::string stage = "idle";
   double progress = 0.0, stageSeconds = 0.0;
   std::deque<LogEntry> messages;
@@ -254,6 +262,11 @@ void OptimizationWorker::loop() {
   };
 
   auto applyEdits = [&](Pending& p) {
+    // The trials were chosen for the labeling, options and constraints before this edit.
+    if (p.mesh || p.options || p.constraints || p.restore || p.restart) {
+      s.removalQueue.clear();
+      s.removalFailedAt.clear();
+    }
     if (p.mesh) {
       s.mesh = *p.mesh;
       s.shownParts.reset();  // parts of another mesh, whatever their labels
@@ -286,6 +299,10 @@ void OptimizationWorker::loop() {
       } else if (s.solver && before.lambda != s.options.lambda) {
         s.solver->setLambda(s.options.lambda);  // Sec 5.3: continue from the current labeling
         s.converged = false;
+        // A dearer label is what a removal saves: try those first (the
+        // expansions after them may take seconds on a large mesh, and on
+        // their own rarely drop a label).
+        if (s.options.lambda > before.lambda) s.removalQueue = s.solver->labelsBySize(), s.removalSettles = false;
       }
       if (s.solver && before.shell != s.options.shell) {  // a different problem: rebuild, keep the labels
         const std::vector<int> labels = s.solver->labels();
@@ -367,6 +384,22 @@ void OptimizationWorker::loop() {
     s.converged = false;
   };
 
+  auto settle = [&] {
+    s.converged = true;
+    s.randomLabeling = false;
+    s.running = false;
+    s.stage = "converged";
+    s.progress = 1.0;
+    const Energy e = s.solver->energy();
+    if (e.hard > 0) {
+      s.log(LogEntry::Level::Warning,
+            "infeasible constraints: " + std::to_string(e.hard) + " hard terms remain (faces framed)",
+            s.solver->violatingFaces());
+    } else if (options_.autoDeform) {
+      s.needDeform = true;
+    }
+  };
+
   auto step = [&] {
     s.stage = "expansion";
     const ExpansionStep result = s.solver->step();
@@ -374,21 +407,40 @@ void OptimizationWorker::loop() {
     if (s.expansions >= static_cast<int64_t>(s.sets->size())) s.randomLabeling = false;  // a full cycle done
     s.progress = 0.0;
     if (result.converged) {
-      s.converged = true;
-      s.randomLabeling = false;
-      s.running = false;
-      s.stage = "converged";
-      s.progress = 1.0;
-      const Energy e = s.solver->energy();
-      if (e.hard > 0) {
-        s.log(LogEntry::Level::Warning,
-              "infeasible constraints: " + std::to_string(e.hard) + " hard terms remain (faces framed)",
-              s.solver->violatingFaces());
-      } else if (options_.autoDeform) {
-        s.needDeform = true;
-      }
+      // Label removal among hard terms could only trade one for another: not tried.
+      const bool tryRemovals = s.solver->energy().hard == 0 && s.solver->labels() != s.removalFailedAt;
+      s.removalQueue = tryRemovals ? s.solver->labelsBySize() : std::vector<int>{};
+      s.removalSettles = true;
+      if (s.removalQueue.size() < 2) s.removalQueue.clear(), settle();
+      else s.stage = "label removal";
     }
     snapshot(result.converged || result.improved);
+  };
+
+  // One trial from the queue. A removal changes the labeling: the expansions
+  // go on from it (and the next convergence tries again).
+  auto removalStep = [&] {
+    s.stage = "label removal";
+    Progress trialProgress = progress;
+    trialProgress.cancel = &cancelOnEdit_;  // any edit stops the trial; it restores the labeling
+    const int label = s.removalQueue.front();
+    bool removed = false;
+    try {
+      removed = s.solver->tryRemoveLabel(label, trialProgress);
+    } catch (const Cancelled&) {
+      return;  // the labeling is as it was; the edit decides whether the trial still counts
+    }
+    s.removalQueue.erase(s.removalQueue.begin());
+    if (removed) {
+      s.removalQueue.clear();
+      s.removalFailedAt.clear();
+      s.converged = false;
+      s.log(LogEntry::Level::Info, "label removal: a part's faces went to its neighbours (lower energy)");
+    } else if (s.removalQueue.empty()) {
+      s.removalFailedAt = s.solver->labels();
+      if (s.removalSettles) settle();
+    }
+    snapshot(true);
   };
 
   // A reopened session has a labeling but no solver until something needs one.
@@ -515,7 +567,8 @@ void OptimizationWorker::loop() {
         }
       } else if (s.running) {
         if (!s.solver) createSolver();
-        step();
+        if (!s.removalQueue.empty()) removalStep();
+        else step();
       } else if (s.needDeform) {
         // A stroke made while the settled labeling deforms is answered at once:
         // the deformation of the old labeling is dropped and runs again when

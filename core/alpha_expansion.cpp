@@ -1251,6 +1251,7 @@ struct AlphaExpansionSolver::Impl {
       }
     } catch (...) {
       disabled[beta] = 0;
+      restoreLabeling(saved);  // a cancelled trial leaves the labeling as it found it
       throw;
     }
     disabled[beta] = 0;
@@ -1258,11 +1259,22 @@ struct AlphaExpansionSolver::Impl {
       ++stats.labelRemovals;
       return true;
     }
+    restoreLabeling(saved);
+    return false;
+  }
+
+  void restoreLabeling(const std::vector<int>& saved) {
     ++stepIndex;
     for (int f = 0; f < model->numFaces; ++f)
       if (labels[f] != saved[f]) moveFace(f, saved[f]);
     refreshEnergy();
-    return false;
+  }
+
+  std::vector<int> labelsBySize() const {
+    std::vector<int> candidates = used;
+    std::sort(candidates.begin(), candidates.end(),
+              [&](int a, int b) { return count[a] != count[b] ? count[a] < count[b] : a < b; });
+    return candidates;
   }
 
   /// Label-removal moves over the labels in use, smallest first, until a pass
@@ -1275,11 +1287,8 @@ struct AlphaExpansionSolver::Impl {
     const int64_t stop = maxExpansions < 0 ? std::numeric_limits<int64_t>::max() : stats.expansionsRun + maxExpansions;
     bool any = false;
     for (int pass = 0; pass < 4; ++pass) {
-      std::vector<int> candidates = used;
-      std::sort(candidates.begin(), candidates.end(),
-                [&](int a, int b) { return count[a] != count[b] ? count[a] < count[b] : a < b; });
       bool removed = false;
-      for (const int beta : candidates)
+      for (const int beta : labelsBySize())
         if (count[beta] > 0 && used.size() > 1 && stats.expansionsRun < stop)
           removed = tryRemoveLabel(beta, progress) || removed;
       any = any || removed;
@@ -1342,6 +1351,18 @@ void AlphaExpansionSolver::setLabeling(const std::vector<int>& labels, uint64_t 
 
 ExpansionStep AlphaExpansionSolver::step() { return impl_->step(); }
 void AlphaExpansionSolver::run(const Progress& progress, int64_t maxExpansions) { impl_->run(progress, maxExpansions); }
+std::vector<int> AlphaExpansionSolver::labelsBySize() const { return impl_->labelsBySize(); }
+
+bool AlphaExpansionSolver::tryRemoveLabel(int label, const Progress& progress) {
+  Impl& s = *impl_;
+  if (!s.initialized) s.initialize(1, StartLabeling::kSeamFreeFirst);
+  if (label < 0 || label >= s.numLabels() || s.count[label] == 0 || s.used.size() < 2) return false;
+  if (!s.tryRemoveLabel(label, progress)) return false;
+  s.sinceImprovement = 0;  // the labeling moved: step() owes a full pass before it may report convergence
+  s.refreshEnergy();
+  return true;
+}
+
 int AlphaExpansionSolver::removeLabels(const Progress& progress, int64_t maxExpansions) {
   return impl_->removeLabels(progress, maxExpansions);
 }

@@ -180,6 +180,15 @@ class AlphaExpansionSolver {
   /// Stops starting trials once `maxExpansions` expansions have run in them
   /// (< 0: no limit). Returns the labels removed. Never raises the energy.
   int removeLabels(const Progress& progress = {}, int64_t maxExpansions = -1);
+  /// The labels in use, smallest (fewest faces) first: the order in which
+  /// removeLabels tries them.
+  std::vector<int> labelsBySize() const;
+  /// One label-removal trial of removeLabels on `label`, for a caller that
+  /// interleaves them with other work (the editor's worker): true if the label
+  /// was removed (the energy fell); otherwise, and if the label is not in use
+  /// or is the last one, the labeling is unchanged. When progress is cancelled
+  /// during the trial, the labeling is restored before Cancelled propagates.
+  bool tryRemoveLabel(int label, const Progress& progress = {});
 
   /// Incremental edits (Sec 5.3): the energy changes, the labeling is kept and
   /// later steps continue from it. setConstraints marks for re-examination the

@@ -13,6 +13,7 @@
 #include <gtest/gtest.h>
 #include <tbb/task_arena.h>
 
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -481,6 +482,59 @@ TEST(AlphaExpansion, SetLambdaContinuesFromTheLabeling) {
     expectSameEnergy(solver.energy(), evaluateEnergy(p, solver.labels()));
   }
   EXPECT_LE(labelsUsed(solver.labels()), labelsUsed(before));
+}
+
+// The editor's worker runs label removal one trial at a time
+// (tryRemoveLabel) after raising lambda: each trial either lowers the energy
+// and empties its label, or leaves the labeling exactly as it was, also when
+// it is cancelled half-way (the evacuated faces go back).
+TEST(AlphaExpansion, ALabelRemovalTrialLowersTheEnergyOrChangesNothing) {
+  int removals = 0, cancelled = 0;
+  for (int seed = 0; seed < 4; ++seed) {
+    Scene s = randomScene(seed + 70);
+    for (CandidateSet& set : s.sets) std::fill(set.flags.begin(), set.flags.end(), 0);  // seams anywhere
+    SegmentationProblem p = s.problem(0.02, true);
+    AlphaExpansionSolver solver(p);
+    solver.initializeRandom(seed);
+    solver.run();
+    solver.setLambda(p.lambda = 20.0);
+    const std::vector<int> order = solver.labelsBySize();
+    ASSERT_GT(order.size(), 2u);
+    for (size_t i = 1; i < order.size(); ++i)
+      EXPECT_LE(std::count(solver.labels().begin(), solver.labels().end(), order[i - 1]),
+                std::count(solver.labels().begin(), solver.labels().end(), order[i]));
+    for (const int label : order) {
+      const std::vector<int> before = solver.labels();
+      const Energy energyBefore = solver.energy();
+      if (std::find(before.begin(), before.end(), label) == before.end()) continue;  // emptied by an earlier removal
+      std::atomic<bool> stop{true};
+      Progress stopNow;
+      stopNow.cancel = &stop;
+      try {
+        // Returns only when the trial stopped before its first expansion.
+        EXPECT_FALSE(solver.tryRemoveLabel(label, stopNow));
+      } catch (const Cancelled&) {
+        ++cancelled;
+      }
+      ASSERT_EQ(solver.labels(), before) << "a cancelled trial must restore the labeling";
+      expectSameEnergy(solver.energy(), energyBefore);
+      if (solver.tryRemoveLabel(label)) {
+        ++removals;
+        EXPECT_EQ(std::count(solver.labels().begin(), solver.labels().end(), label), 0);
+        EXPECT_TRUE(solver.energy() < energyBefore);
+      } else {
+        EXPECT_EQ(solver.labels(), before);
+      }
+      expectSameEnergy(solver.energy(), evaluateEnergy(p, solver.labels()));
+    }
+    // Removals leave a labeling the expansions go on from, never above it.
+    const Energy afterTrials = solver.energy();
+    solver.run();
+    EXPECT_FALSE(afterTrials < solver.energy());
+  }
+  EXPECT_GT(removals, 0) << "raising lambda 100-fold should let some label go";
+  EXPECT_GT(cancelled, 0) << "no trial reached an expansion to cancel";
+  std::printf("label removals: %d, cancelled trials: %d\n", removals, cancelled);
 }
 
 /// Faces within `rings` rings of the faces of interior edge e.

@@ -19,6 +19,7 @@
 #include <chrono>
 #include <cstdlib>
 #include <fstream>
+#include <set>
 #include <thread>
 
 namespace parting {
@@ -255,6 +256,63 @@ TEST(Worker, StrokeAcrossASeamIsHonouredIncrementally) {
   const double stopSeconds = std::chrono::duration<double>(Clock::now() - t0).count();
   std::printf("worker stopped in %.1f ms\n", stopSeconds * 1e3);
   EXPECT_LT(stopSeconds, 0.1 * test::kSanitizerSlowdown) << "the UI must be able to stop the worker within 100 ms";
+}
+
+/// Waits until the worker converged for options version `version` (or times out).
+std::shared_ptr<const Snapshot> waitConvergedOptions(const OptimizationWorker& worker, uint64_t version,
+                                                     double timeout) {
+  const auto start = Clock::now();
+  while (std::chrono::duration<double>(Clock::now() - start).count() < timeout) {
+    auto snap = worker.latest();
+    if (snap->converged && snap->optionsVersion == version && worker.idle()) return snap;
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  return nullptr;
+}
+
+int partsOf(const std::vector<int>& labels) {
+  return static_cast<int>(std::set<int>(labels.begin(), labels.end()).size());
+}
+
+// Raising lambda in the editor merges parts as the CLI's search would: the
+// worker tries label removal (which no single expansion makes) after the
+// change and at convergence, so its settled labeling is one that removeLabels
+// (the CLI's last step) cannot improve.
+TEST(Worker, RaisingLambdaRemovesLabelsLikeTheCommandLine) {
+  const auto path = test::sharedMesh("spot.ply");
+  if (!path) GTEST_SKIP() << "../shared/meshes/spot.ply not found";
+  const auto mesh = std::make_shared<const PreparedMesh>(prepareMesh(loadMesh(*path)));
+  OptimizationWorker worker(WorkerOptions{false, 0.01});
+  worker.setMesh(mesh);
+  PipelineOptions o = fastOptions();
+  o.lambda = 0.0;
+  worker.setOptions(o, 1, true);
+  auto snap = waitConvergedOptions(worker, 1, 300);
+  ASSERT_TRUE(snap) << "no convergence; stage " << worker.latest()->stage;
+  const int cheapParts = partsOf(snap->labels);
+  const uint64_t seen = snap->messages.empty() ? 0 : snap->messages.back().sequence;
+  o.lambda = 1000.0;
+  worker.setOptions(o, 2, true);
+  snap = waitConvergedOptions(worker, 2, 300);
+  ASSERT_TRUE(snap) << "no convergence; stage " << worker.latest()->stage;
+  ASSERT_EQ(snap->energy.hard, 0);
+  const int dearParts = partsOf(snap->labels);
+  int removalMessages = 0;
+  for (const LogEntry& m : snap->messages)
+    removalMessages += m.sequence > seen && m.text.find("label removal") != std::string::npos;
+  std::printf("labels used: %d at lambda 0, %d at lambda 1000 (%d removals after the change)\n", cheapParts,
+              dearParts, removalMessages);
+  EXPECT_LT(dearParts, cheapParts);
+  EXPECT_GT(removalMessages, 0) << "the expansions alone merged every part: the test shows nothing";
+  // The same problem, solved on from the worker's labeling: no label goes.
+  const std::vector<CandidateSet> sets = computeCandidateSets(*mesh, computeDirections(*mesh, o), o);
+  UserConstraints none;
+  none.resize(mesh->unit.numFaces());
+  AlphaExpansionSolver solver(makeProblem(*mesh, sets, none, o));
+  solver.setLabeling(snap->labels, o.seed);
+  const Energy settled = solver.energy();
+  EXPECT_EQ(solver.removeLabels(), 0);
+  EXPECT_NEAR(solver.energy().finite(), settled.finite(), 1e-9 * settled.finite());
 }
 
 // A stroke made while the settled labeling deforms stops the deformation
