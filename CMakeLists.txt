@@ -36,6 +36,7 @@ find_package(Threads REQUIRED)
 find_package(ZLIB REQUIRED)   # the 16-bit height-map PNG encoder (core/png16)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(MAXFLOW REQUIRED IMPORTED_TARGET maxflow)
+pkg_check_modules(POLYCLIPPING REQUIRED IMPORTED_TARGET polyclipping)
 # print.3mf (core/three_mf). Not through lib3MF.pc: it asks for -lzip, whose
 # link symlink only libzip-dev ships, while lib3MF.so already links libzip.
 find_library(LIB3MF_LIBRARY 3MF REQUIRED)

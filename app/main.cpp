@@ -62,10 +62,10 @@ void addPipelineOptions(CLI::App* cmd, PipelineOptions& o, std::string& buildVol
 struct ProcessFlags {
   std::string process = "mold", units = "model", pourDirection;
   double toolRadius = 0.0, stepover = 0.0, wall = 0.0, spoutRadius = 0.0, keyRadius = 0.0, ventRadius = 0.0,
-         baseTolerance = 0.0;
+         clearance = 0.0, baseTolerance = 0.0;
   bool noSpout = false, noKeys = false, noVents = false;
   CLI::Option *toolRadiusOpt = nullptr, *stepoverOpt = nullptr, *wallOpt = nullptr, *spoutRadiusOpt = nullptr,
-              *keyRadiusOpt = nullptr, *ventRadiusOpt = nullptr, *baseToleranceOpt = nullptr;
+              *keyRadiusOpt = nullptr, *ventRadiusOpt = nullptr, *clearanceOpt = nullptr, *baseToleranceOpt = nullptr;
 };
 
 void addProcessOptions(CLI::App* cmd, PipelineOptions& o, ProcessFlags& f) {
@@ -91,6 +91,9 @@ void addProcessOptions(CLI::App* cmd, PipelineOptions& o, ProcessFlags& f) {
   f.ventRadiusOpt = cmd->add_option("--vent-radius", f.ventRadius,
                                     "mold: radius of the vent holes at air pockets, model units (default spout radius / 3)");
   cmd->add_flag("--no-vents", f.noVents, "mold: cut no vents");
+  f.clearanceOpt = cmd->add_option("--clearance", f.clearance,
+                                   "mold: gap between pieces where they meet, model units (e.g. 0.2 for a printed "
+                                   "mold in mm; default 0.01% of the mold's diagonal)");
   cmd->add_option("--pour-direction", f.pourDirection, "mold: X,Y,Z pointing up while pouring (default 0,0,1)");
   cmd->add_option("--overhang-angle", o.print.overhangAngle,
                   "print: degrees past vertical a surface may lean out unsupported (Eq. 17)")
@@ -124,6 +127,7 @@ int finishProcessOptions(PipelineOptions& o, const ProcessFlags& f) {
   if (f.noKeys) o.mold.keys = false;
   if (f.ventRadiusOpt->count()) o.mold.ventRadius = f.ventRadius;
   if (f.noVents) o.mold.vents = false;
+  if (f.clearanceOpt->count()) o.mold.clearance = f.clearance;
   if (f.baseToleranceOpt->count()) o.print.baseTolerance = f.baseTolerance;
   if (!f.pourDirection.empty()) {
     const std::optional<Vec3> d = parseTriple(f.pourDirection);

@@ -2,6 +2,7 @@
 
 #include "core/cgal_mesh.h"
 #include "core/errors.h"
+#include "core/footprint_offset.h"
 #include "core/height_field_solid.h"
 #include "core/mesh_boolean.h"
 #include "core/mesh_io.h"
@@ -98,11 +99,17 @@ struct Sweep {
   std::array<Vec3, 2> box;
   std::string problem; ///< empty when it is a valid solid that corefinement may use
   double grown = 0.0;   ///< the margin it was grown by
+  std::string offsetProblem;  ///< why the footprint offset was not used (asked clearance only; empty = it was)
 };
 
+// With an asked clearance the footprint is offset (core/footprint_offset.h):
+// exact to the clearance whatever the seam's shape. Without one, and where
+// the offset fails, the boundary vertices move out (grownSurface): enough for
+// the default hair's breadth, which only has to keep the corefinement off
+// exact contacts.
 std::vector<Sweep> makeSweeps(const std::vector<TriMesh>& surfaces, const std::vector<MoldPiece>& pieces,
                               const std::vector<char>& validBlock, const Vec3& lo, const Vec3& hi, double wall,
-                              double margin) {
+                              double margin, bool offsetFootprint) {
   std::vector<Sweep> sweeps(surfaces.size());
   const Vec3 corner[2] = {lo, hi};
   for (size_t i = 0; i < surfaces.size(); ++i) {
@@ -114,6 +121,19 @@ std::vector<Sweep> makeSweeps(const std::vector<TriMesh>& surfaces, const std::v
     if (!validBlock[i]) {
       s.problem = "its block is not a valid solid";
       continue;
+    }
+    if (offsetFootprint) {
+      // Lowered by the margin too: the gap is the same below the seam (a
+      // hair's breadth there makes slivers the float rounding folds).
+      if (const auto grown = offsetFootprintSurface(surfaces[i], margin, margin, &s.offsetProblem)) {
+        s.mesh = moldBlock(*grown, top + wall);
+        s.grown = margin;
+        for (Vec3& p : s.mesh.V) p = f.toInput(p);
+        s.box = boundingBox(s.mesh);
+        const SolidReport check = checkSolid(s.mesh);
+        if (check.ok()) continue;
+        s.offsetProblem = "its offset sweep is not a valid solid (" + check.problem + ")";
+      }
     }
     // Growing can fold the surface where its boundary loops run closer than
     // the margin; a smaller margin may not.
@@ -168,6 +188,7 @@ void validateMoldOptions(const MoldOptions& o) {
   requireLength(o.spoutRadius, "--spout-radius");
   requireLength(o.keyRadius, "--key-radius");
   requireLength(o.ventRadius, "--vent-radius");
+  requireLength(o.clearance, "--clearance");
   if (!o.pourDirection.allFinite() || o.pourDirection.norm() < 1e-12)
     throw InputError("invalid parameter: --pour-direction must be a non-zero vector X,Y,Z");
   if (o.removability.samplesPerPiece < 1 || o.removability.samplesPerPiece > 10000000)
@@ -185,6 +206,7 @@ MoldSettings resolveMoldOptions(const MoldOptions& o, double longestSide) {
   s.vents = o.vents;
   s.ventRadius = o.ventRadius.value_or(s.spoutRadius / 3.0);
   s.ventDepth = 0.005 * size;
+  s.clearance = o.clearance.value_or(0.0);
   s.pourDirection = o.pourDirection.normalized();
   s.removability = o.removability;
   return s;
@@ -432,7 +454,10 @@ MoldResult moldParts(const std::vector<TriMesh>& parts, const std::vector<Vec3>&
   std::vector<char> validBlock(count);
   for (int i = 0; i < count; ++i) validBlock[i] = r.pieces[i].carveProblem.empty();
   const double diagonal = (hi - lo).norm();
-  const double margins[] = {kSweepLift * diagonal, 4 * kSweepLift * diagonal, 16 * kSweepLift * diagonal};
+  // An asked clearance is a least gap: a retry widens it (and says so in the piece's clearance).
+  const bool asked = settings.clearance > 0.0;
+  const double base = asked ? settings.clearance : kSweepLift * diagonal;
+  const double margins[] = {base, (asked ? 2 : 4) * base, (asked ? 4 : 16) * base};
   std::vector<std::vector<Sweep>> sweeps(std::size(margins));
   for (int rank = 0; rank < count; ++rank) {
     const int j = order[rank];
@@ -442,7 +467,7 @@ MoldResult moldParts(const std::vector<TriMesh>& parts, const std::vector<Vec3>&
     const std::string blockProblem = piece.carveProblem;
     for (size_t attempt = 0; attempt < std::size(margins); ++attempt) {
       if (sweeps[attempt].empty())
-        sweeps[attempt] = makeSweeps(surfaces, r.pieces, validBlock, lo, hi, settings.wall, margins[attempt]);
+        sweeps[attempt] = makeSweeps(surfaces, r.pieces, validBlock, lo, hi, settings.wall, margins[attempt], asked);
       // A sweep that could not be used is reported but does not stop the
       // retry: the larger margin may give a valid solid all the same.
       std::string problem = blockProblem;
@@ -453,8 +478,16 @@ MoldResult moldParts(const std::vector<TriMesh>& parts, const std::vector<Vec3>&
       // The least any earlier piece's sweep was grown by (a quarter of the
       // margin where the margin folded it): the gap it surely keeps.
       piece.clearance = margins[attempt];
-      for (const int e : earlier)
-        if (sweeps[attempt][e].problem.empty()) piece.clearance = std::min(piece.clearance, sweeps[attempt][e].grown);
+      piece.clearanceProblem.clear();
+      for (const int e : earlier) {
+        const Sweep& sweep = sweeps[attempt][e];
+        if (!sweep.problem.empty()) continue;
+        piece.clearance = std::min(piece.clearance, sweep.grown);
+        // Only a sweep that touches this piece's block can leave it less gap.
+        if (asked && sweep.grown < settings.clearance && boxesOverlap(boundingBox(blocks[j]), sweep.box))
+          piece.clearanceProblem = "piece " + std::to_string(e) + "'s sweep could not be offset (" +
+                                   sweep.offsetProblem + "): the gap to it is only " + std::to_string(sweep.grown);
+      }
       piece.carveProblem = problem;
       if (piece.solidCheck.ok() || !blockProblem.empty() || earlier.empty()) break;
     }

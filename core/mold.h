@@ -60,6 +60,8 @@ struct MoldOptions {
   std::optional<double> keyRadius;   ///< none = a quarter of the wall
   bool vents = true;                 ///< a vent hole at every air pocket but the spout's (core/mold_vents.h)
   std::optional<double> ventRadius;  ///< none = a third of the spout radius
+  std::optional<double> clearance;   ///< gap kept between carved pieces (model units, e.g. ~0.2 mm for a printed
+                                     ///< mold); none = kSweepLift of the mold's diagonal
   RemovabilityOptions removability;
 };
 
@@ -72,13 +74,14 @@ struct MoldSettings {
   bool vents = true;
   double ventRadius = 0.0;
   double ventDepth = 0.0;            ///< an air pocket is at least this deep (0.5% of the longest side)
+  double clearance = 0.0;            ///< asked gap between carved pieces; 0 = kSweepLift of the mold's diagonal
   Vec3 pourDirection = Vec3::UnitZ();
   RemovabilityOptions removability;
 };
 
 /// Throws InputError("invalid parameter: --wall must be ...") for NaN,
-/// infinite, zero or negative lengths (wall, spout, key and vent radius) and a zero
-/// pouring direction.
+/// infinite, zero or negative lengths (wall, spout, key and vent radius,
+/// clearance) and a zero pouring direction.
 void validateMoldOptions(const MoldOptions& options);
 
 /// The defaults resolved against the input's longest bounding-box side.
@@ -97,7 +100,9 @@ struct MoldPiece {
                             ///< pieces of lower rank sweep through when pulled
   std::string carveProblem; ///< why a carving step failed (empty = fine); the piece then still overlaps
   double clearance = 0.0;   ///< the least margin the earlier pieces' sweeps were grown by: the gap it keeps
-                            ///< from them (model units)
+                            ///< from them (model units; at least the asked clearance unless a sweep could
+                            ///< not be offset, see clearanceProblem)
+  std::string clearanceProblem;  ///< why an earlier piece's sweep keeps less than the asked clearance (empty = none)
   double cavityCoverage = 1.0;  ///< share of its part's area the piece still molds; below kMinCavityCoverage
                                 ///< the carving took part of the cavity (an earlier piece's path crosses the
                                 ///< part, as at an inside corner between parts) and the mold is incomplete

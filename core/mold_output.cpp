@@ -49,6 +49,7 @@ json pieceJson(int id, const MoldPiece& p) {
   for (const Vec3& v : p.vents) j["vents"].push_back(vec(v));
   if (!p.spoutProblem.empty()) j["spout_problem"] = p.spoutProblem;
   if (!p.carveProblem.empty()) j["carve_problem"] = p.carveProblem;
+  if (!p.clearanceProblem.empty()) j["clearance_problem"] = p.clearanceProblem;
   return j;
 }
 
@@ -75,6 +76,7 @@ std::vector<json> writeMoldFiles(const std::string& dirName, const MoldResult& m
               {"spout", s.spout},
               {"spout_radius", s.spoutRadius},
               {"pour_direction", vec(s.pourDirection)},
+              {"clearance", s.clearance > 0.0 ? json(s.clearance) : json(nullptr)},
               {"units", units},
               {"coordinates", "mold_NN.stl/.obj are in input coordinates, assembled around the cast; each piece "
                               "comes off along its part's direction (frame z)"},

@@ -46,8 +46,9 @@ void millSummary(const MillResult& mill, LengthUnit units, std::vector<SummaryLi
 
 void moldSummary(const MoldResult& mold, LengthUnit units, std::vector<SummaryLine>& out) {
   const MoldSettings& s = mold.settings;
-  out.push_back({format("mold: wall %.4g, spout radius %.4g, %s (%s)", s.wall, s.spoutRadius,
-                        s.keys ? format("key radius %.4g", s.keyRadius).c_str() : "no keys", unitName(units))});
+  out.push_back({format("mold: wall %.4g, spout radius %.4g, %s, clearance %s (%s)", s.wall, s.spoutRadius,
+                        s.keys ? format("key radius %.4g", s.keyRadius).c_str() : "no keys",
+                        s.clearance > 0.0 ? format("%.4g", s.clearance).c_str() : "default", unitName(units))});
   std::vector<int> bumps(mold.pieces.size(), 0), sockets(mold.pieces.size(), 0);
   for (const MoldKey& k : mold.keys) ++bumps[k.bump], ++sockets[k.socket];
   for (size_t id = 0; id < mold.pieces.size(); ++id) {
@@ -65,6 +66,7 @@ void moldSummary(const MoldResult& mold, LengthUnit units, std::vector<SummaryLi
       problem = true;
     }
     if (!p.carveProblem.empty()) notes += ", " + p.carveProblem, problem = true;
+    if (!p.clearanceProblem.empty()) notes += ", LESS CLEARANCE: " + p.clearanceProblem, problem = true;
     out.push_back({format("mold_%02zu: %d faces, volume %.4g%s", id, p.solid.numFaces(), p.solidCheck.volume,
                           notes.c_str()),
                    problem});

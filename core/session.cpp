@@ -67,6 +67,7 @@ nlohmann::json moldToJson(const MoldOptions& m) {
   return {{"wall", optionalLength(m.wall)}, {"spout", m.spout}, {"spout_radius", optionalLength(m.spoutRadius)},
           {"keys", m.keys}, {"key_radius", optionalLength(m.keyRadius)},
           {"vents", m.vents}, {"vent_radius", optionalLength(m.ventRadius)},
+          {"clearance", optionalLength(m.clearance)},
           {"pour_direction", {p.x(), p.y(), p.z()}}, {"removal_samples", m.removability.samplesPerPiece}};
 }
 
@@ -80,6 +81,7 @@ MoldOptions moldFromJson(const nlohmann::json& j, const std::string& source) {
   readOptionalLength(j, "key_radius", &m.keyRadius, source);
   readField(j, "vents", &m.vents, source);
   readOptionalLength(j, "vent_radius", &m.ventRadius, source);
+  readOptionalLength(j, "clearance", &m.clearance, source);
   if (j.contains("pour_direction")) m.pourDirection = readVec3(j["pour_direction"], source, "options.mold.pour_direction");
   readField(j, "removal_samples", &m.removability.samplesPerPiece, source);
   return m;

@@ -74,6 +74,7 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{"feed", "ok.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n", "--process mill --feed -5", "--feed"},
         BadCase{"wall", "ok.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n", "--wall -1", "--wall"},
         BadCase{"ventradius", "ok.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n", "--vent-radius 0", "--vent-radius"},
+        BadCase{"clearance", "ok.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n", "--clearance -0.2", "--clearance"},
         BadCase{"keyradius", "ok.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n", "--key-radius inf", "--key-radius"},
         BadCase{"pourzero", "ok.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n", "--pour-direction 0,0,0",
                 "--pour-direction"},

@@ -8,12 +8,15 @@
 #include "core/mold_output.h"
 #include "core/mold_vents.h"
 #include "core/solid_check.h"
+#include "core/solid_query.h"
 #include "tests/support.h"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <fstream>
+#include <limits>
 #include <memory>
 
 using namespace parting;
@@ -181,6 +184,45 @@ TEST(Mold, BlocksThatOverlapAreCarvedApartAndComeOff) {
   }
   const RemovabilityResult rawResult = moldRemovability(raw, {floor, wall}, pulls, {});
   EXPECT_FALSE(rawResult.removable);
+}
+
+TEST(Mold, AClearanceKeepsThePiecesApartByAtLeastIt) {
+  // The floor and the leaning wall again, with --clearance 0.03: the piece
+  // carved second keeps that gap from the first everywhere (its vertices
+  // are sampled), both stay valid solids, the mold still comes apart, and it
+  // is a real gap: without it the pieces touch.
+  const int n = 8;
+  const TriMesh floor = gridPatch(Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(0, 1, 0), n);
+  const TriMesh wall = gridPatch(Vec3(0, 0, 0), Vec3(0, 1, 0), Vec3(-1, 0, 1), n);
+  const std::vector<Vec3> pulls = {Vec3::UnitZ(), Vec3(1, 0, 1).normalized()};
+  const auto gap = [&](const MoldResult& r) {
+    const int first = r.pieces[0].carveRank == 0 ? 0 : 1, second = 1 - first;
+    const SolidQuery earlier(r.pieces[first].solid);
+    double least = 1e300;
+    for (const Vec3& p : r.pieces[second].solid.V) least = std::min(least, earlier.distance(p));
+    return least;
+  };
+  MoldOptions o;
+  o.wall = 0.25;
+  o.spout = false;
+  o.keys = false;
+  const MoldResult tight = moldParts({floor, wall}, pulls, resolveMoldOptions(o, 1.0));
+  o.clearance = 0.03;
+  const MoldResult r = moldParts({floor, wall}, pulls, resolveMoldOptions(o, 1.0));
+  for (const MoldPiece& p : r.pieces) {
+    EXPECT_TRUE(p.solidCheck.ok()) << p.solidCheck.problem;
+    EXPECT_TRUE(p.clearanceProblem.empty()) << p.clearanceProblem;
+  }
+  EXPECT_TRUE(r.removability.removable) << r.removability.toJson().dump();
+  std::printf("gap between the pieces: %.3g without, %.3g with --clearance 0.03; cavity coverage %.3f, %.3f\n",
+              gap(tight), gap(r), r.pieces[0].cavityCoverage, r.pieces[1].cavityCoverage);
+  EXPECT_LT(gap(tight), 0.3 * 0.03);
+  EXPECT_GE(gap(r), 0.03 * 0.99);
+  EXPECT_DOUBLE_EQ(r.pieces[r.pieces[0].carveRank == 0 ? 1 : 0].clearance, 0.03);
+  // The gap takes the strip of the second cavity that lies within it of the
+  // first piece's path, no more: here the wall leans away from the floor's.
+  for (const MoldPiece& p : r.pieces) EXPECT_GT(p.cavityCoverage, 0.9);
+  EXPECT_LT(totalVolume(r), totalVolume(tight));
 }
 
 TEST(Mold, KeysSitOnTheContactFaceAndThePiecesStillComeOff) {
@@ -351,6 +393,9 @@ TEST(Mold, RejectsAbsurdParameters) {
   EXPECT_THROW(validateMoldOptions(o), InputError);
   o = {};
   o.ventRadius = -0.1;
+  EXPECT_THROW(validateMoldOptions(o), InputError);
+  o = {};
+  o.clearance = std::numeric_limits<double>::infinity();
   EXPECT_THROW(validateMoldOptions(o), InputError);
   EXPECT_NO_THROW(validateMoldOptions(MoldOptions{}));
 }

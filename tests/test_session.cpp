@@ -25,6 +25,8 @@ Session sampleSession() {
   s.options.buildVolume = Vec3(10, 20, 30);
   s.options.arapIterations = 4;
   s.options.deform = false;
+  s.options.mold.wall = 2.5;
+  s.options.mold.clearance = 0.2;
   s.constraints.resize(6);
   s.constraints.noSeam[1] = s.constraints.noSeam[2] = 1;
   s.constraints.noDeform[5] = 1;
@@ -52,6 +54,9 @@ TEST(Session, RoundTripKeepsEveryField) {
   EXPECT_EQ(*r.options.buildVolume, Vec3(10, 20, 30));
   EXPECT_EQ(r.options.arapIterations, 4);
   EXPECT_FALSE(r.options.deform);
+  EXPECT_EQ(r.options.mold.wall, 2.5);
+  EXPECT_EQ(r.options.mold.clearance, 0.2);
+  EXPECT_FALSE(r.options.mold.keyRadius) << "unset stays unset";
   EXPECT_EQ(r.constraints.noSeam, s.constraints.noSeam);
   EXPECT_EQ(r.constraints.noDeform, s.constraints.noDeform);
   EXPECT_EQ(r.labels, s.labels);

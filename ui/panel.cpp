@@ -107,6 +107,7 @@ void processSection(EditorState& s) {
     if (o.mold.vents) length("vent radius (0 = auto)", o.mold.ventRadius);
     if (ImGui::Checkbox("registration keys", &o.mold.keys)) commitOptionsChange(s, before, "registration keys");
     if (o.mold.keys) length("key radius (0 = auto)", o.mold.keyRadius);
+    length("clearance (0 = auto)", o.mold.clearance);
     return;
   }
   if (o.process == Process::Print) {
