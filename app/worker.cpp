@@ -72,7 +72,16 @@ struct OptimizationWorker::State {
   // does (Sec 5.2's label costs): at convergence, and first after λ rises.
   std::vector<int> removalQueue;     ///< labels still to try, smallest first
   bool removalSettles = false;       ///< the queue was filled at convergence: emptied in vain, the search is settled
+  bool removalImproved = false;      ///< a trial of the current queue removed its label
   std::vector<int> removalFailedAt;  ///< a labeling whose every trial failed (not tried again at its convergence)
+
+  /// The labeling problem changed (energy, sets or labeling): trials chosen
+  /// or failed before it say nothing about it.
+  void forgetRemovals() {
+    removalQueue.clear();
+    removalFailedAt.clear();
+    removalImproved = false;
+  }
   std::string stage = "idle";
   double progress = 0.0, stageSeconds = 0.0;
   std::deque<LogEntry> messages;
@@ -262,11 +271,9 @@ void OptimizationWorker::loop() {
   };
 
   auto applyEdits = [&](Pending& p) {
-    // The trials were chosen for the labeling, options and constraints before this edit.
-    if (p.mesh || p.options || p.constraints || p.restore || p.restart) {
-      s.removalQueue.clear();
-      s.removalFailedAt.clear();
-    }
+    // The trials were chosen for the labeling and energy before this edit
+    // (options that change neither, such as the mold's, keep them).
+    if (p.mesh || p.constraints || p.restore || p.restart) s.forgetRemovals();
     if (p.mesh) {
       s.mesh = *p.mesh;
       s.shownParts.reset();  // parts of another mesh, whatever their labels
@@ -294,11 +301,13 @@ void OptimizationWorker::loop() {
         s.needSets = s.mesh != nullptr;
         s.solver.reset();
         s.sets.reset();
+        s.forgetRemovals();
         s.randomStart = true;
         s.converged = false;  // a snapshot of the new options must not say converged
       } else if (s.solver && before.lambda != s.options.lambda) {
         s.solver->setLambda(s.options.lambda);  // Sec 5.3: continue from the current labeling
         s.converged = false;
+        s.forgetRemovals();
         // A dearer label is what a removal saves: try those first (the
         // expansions after them may take seconds on a large mesh, and on
         // their own rarely drop a label).
@@ -309,6 +318,7 @@ void OptimizationWorker::loop() {
         s.solver = std::make_unique<AlphaExpansionSolver>(makeProblem(*s.mesh, *s.sets, s.constraints, s.options));
         s.solver->setLabeling(labels, s.options.seed);
         s.converged = false;
+        s.forgetRemovals();
       }
       s.haveOptions = true;
       if (s.pieces) s.piecesStale = true;
@@ -411,14 +421,17 @@ void OptimizationWorker::loop() {
       const bool tryRemovals = s.solver->energy().hard == 0 && s.solver->labels() != s.removalFailedAt;
       s.removalQueue = tryRemovals ? s.solver->labelsBySize() : std::vector<int>{};
       s.removalSettles = true;
+      s.removalImproved = false;
       if (s.removalQueue.size() < 2) s.removalQueue.clear(), settle();
       else s.stage = "label removal";
     }
     snapshot(result.converged || result.improved);
   };
 
-  // One trial from the queue. A removal changes the labeling: the expansions
-  // go on from it (and the next convergence tries again).
+  // One trial from the queue. As in removeLabels, the pass goes on after a
+  // removal (a later label may go too; an emptied one fails at once); when
+  // one succeeded, the expansions go on from the new labeling afterwards and
+  // the next convergence tries again.
   auto removalStep = [&] {
     s.stage = "label removal";
     Progress trialProgress = progress;
@@ -432,11 +445,11 @@ void OptimizationWorker::loop() {
     }
     s.removalQueue.erase(s.removalQueue.begin());
     if (removed) {
-      s.removalQueue.clear();
-      s.removalFailedAt.clear();
+      s.removalImproved = true;
       s.converged = false;
       s.log(LogEntry::Level::Info, "label removal: a part's faces went to its neighbours (lower energy)");
-    } else if (s.removalQueue.empty()) {
+    }
+    if (s.removalQueue.empty() && !s.removalImproved) {
       s.removalFailedAt = s.solver->labels();
       if (s.removalSettles) settle();
     }

@@ -7,65 +7,145 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 
 namespace parting {
 
 namespace {
 
-// Nearest-point queries on the boundary vertices: a uniform grid, searched
-// ring by ring (expected O(1) per query for points near the boundary).
+// Nearest-vertex queries on the boundary: the occupied cells of a uniform
+// grid, sorted by key (memory O(#points) whatever the cell size), searched
+// ring by ring. With cells at least the mean boundary edge long and the
+// queries within a few cells of the boundary, a query visits a few cells of
+// a few points each.
 class NearestVertex {
  public:
   NearestVertex(const std::vector<Vec2>& points, double cell) : points_(points), cell_(cell) {
-    lo_ = hi_ = points.front();
-    for (const Vec2& p : points) lo_ = lo_.cwiseMin(p), hi_ = hi_.cwiseMax(p);
-    nx_ = std::max(1, static_cast<int>((hi_.x() - lo_.x()) / cell_) + 1);
-    ny_ = std::max(1, static_cast<int>((hi_.y() - lo_.y()) / cell_) + 1);
-    start_.assign(static_cast<size_t>(nx_) * ny_ + 1, 0);
-    for (const Vec2& p : points) ++start_[cellOf(p) + 1];
-    for (size_t c = 1; c < start_.size(); ++c) start_[c] += start_[c - 1];
-    items_.resize(points.size());
-    std::vector<int> fill(start_.begin(), start_.end() - 1);
-    for (size_t i = 0; i < points.size(); ++i) items_[fill[cellOf(points[i])]++] = static_cast<int>(i);
+    items_.reserve(points.size());
+    for (size_t i = 0; i < points.size(); ++i) items_.emplace_back(key(cellX(points[i]), cellY(points[i])), int(i));
+    std::sort(items_.begin(), items_.end());
   }
 
   /// Index of the point nearest to q.
   int operator()(const Vec2& q) const {
-    const int cx = std::clamp(static_cast<int>((q.x() - lo_.x()) / cell_), 0, nx_ - 1);
-    const int cy = std::clamp(static_cast<int>((q.y() - lo_.y()) / cell_), 0, ny_ - 1);
+    const int64_t cx = cellX(q), cy = cellY(q);
     int best = -1;
     double bestDist = std::numeric_limits<double>::infinity();
-    for (int ring = 0; ring <= std::max(nx_, ny_); ++ring) {
-      // A point in ring r is at least (r - 1) cells from q.
-      if (best >= 0 && (ring - 1) * cell_ > bestDist) break;
-      for (int y = cy - ring; y <= cy + ring; ++y)
-        for (int x = cx - ring; x <= cx + ring; ++x) {
-          if (x < 0 || y < 0 || x >= nx_ || y >= ny_) continue;
-          if (std::max(std::abs(x - cx), std::abs(y - cy)) != ring) continue;  // the ring's cells only
-          const size_t c = static_cast<size_t>(y) * nx_ + x;
-          for (int k = start_[c]; k < start_[c + 1]; ++k) {
-            const double d = (points_[items_[k]] - q).norm();
-            if (d < bestDist) bestDist = d, best = items_[k];
+    for (int64_t ring = 0; best < 0 || (ring - 1) * cell_ <= bestDist; ++ring)
+      for (int64_t y = cy - ring; y <= cy + ring; ++y)
+        for (int64_t x = cx - ring; x <= cx + ring; x += (y == cy - ring || y == cy + ring) ? 1 : 2 * ring) {
+          auto it = std::lower_bound(items_.begin(), items_.end(), std::make_pair(key(x, y), -1));
+          for (; it != items_.end() && it->first == key(x, y); ++it) {
+            const double d = (points_[it->second] - q).norm();
+            if (d < bestDist) bestDist = d, best = it->second;
           }
+          if (ring == 0) break;
         }
-    }
     return best;
   }
 
  private:
-  size_t cellOf(const Vec2& p) const {
-    const int x = std::clamp(static_cast<int>((p.x() - lo_.x()) / cell_), 0, nx_ - 1);
-    const int y = std::clamp(static_cast<int>((p.y() - lo_.y()) / cell_), 0, ny_ - 1);
-    return static_cast<size_t>(y) * nx_ + x;
+  int64_t cellX(const Vec2& p) const { return static_cast<int64_t>(std::floor(p.x() / cell_)); }
+  int64_t cellY(const Vec2& p) const { return static_cast<int64_t>(std::floor(p.y() / cell_)); }
+  // Cells stay within +-2^31 (the footprint is at most ~1e9 cells across, see the Clipper scale).
+  static uint64_t key(int64_t x, int64_t y) {
+    return (static_cast<uint64_t>(x) << 32) ^ (static_cast<uint64_t>(y) & 0xffffffffu);
   }
 
   const std::vector<Vec2>& points_;
   double cell_;
-  Vec2 lo_, hi_;
-  int nx_ = 1, ny_ = 1;
-  std::vector<int> start_, items_;
+  std::vector<std::pair<uint64_t, int>> items_;
 };
+
+// Clipper works on integers: the footprint and its offset fit in +-1e9 (its
+// fast range), a resolution of ~1e-9 of the size.
+struct IntegerFrame {
+  Vec2 origin = Vec2::Zero();
+  double scale = 1.0;
+  ClipperLib::IntPoint toInt(const Vec2& p) const {
+    const Vec2 q = (p - origin) * scale;
+    return {std::llround(q.x()), std::llround(q.y())};
+  }
+  Vec2 toPlane(const ClipperLib::IntPoint& q) const {
+    return origin + Vec2(static_cast<double>(q.X), static_cast<double>(q.Y)) / scale;
+  }
+};
+
+// The footprint's boundary loops offset outward by `clearance`: mitred
+// corners (a corner's offset is a point, not an arc, so a noisy seam's every
+// convex vertex adds none; the limit squares off only spikes), strictly
+// simple (no two loops touching at a vertex), without the near-duplicate
+// vertices rounding leaves.
+ClipperLib::Paths offsetLoops(const TriMesh& surface, const std::vector<std::vector<int>>& loops,
+                              const IntegerFrame& frame, double clearance) {
+  ClipperLib::Paths paths;
+  for (const auto& loop : loops) {
+    ClipperLib::Path path;
+    for (const int v : loop) path.push_back(frame.toInt(surface.V[v].head<2>()));
+    paths.push_back(std::move(path));
+  }
+  ClipperLib::ClipperOffset offset(/*miterLimit=*/2.0);
+  offset.AddPaths(paths, ClipperLib::jtMiter, ClipperLib::etClosedPolygon);
+  ClipperLib::Paths grown;
+  offset.Execute(grown, clearance * frame.scale);
+  ClipperLib::Clipper simplify;
+  simplify.StrictlySimple(true);
+  simplify.AddPaths(grown, ClipperLib::ptSubject, true);
+  simplify.Execute(ClipperLib::ctUnion, grown, ClipperLib::pftNonZero, ClipperLib::pftNonZero);
+  ClipperLib::CleanPolygons(grown);
+  grown.erase(std::remove_if(grown.begin(), grown.end(), [](const ClipperLib::Path& p) { return p.size() < 3; }),
+              grown.end());
+  return grown;
+}
+
+// Heights of the offset vertices (points[first..]): the nearest boundary
+// vertex's, lowered by `lift`.
+std::vector<double> bandHeights(const TriMesh& surface, const std::vector<std::vector<int>>& loops,
+                                const std::vector<Vec2>& points, size_t first, double clearance, double lift) {
+  std::vector<Vec2> boundary;
+  std::vector<int> vertex;
+  double perimeter = 0.0;
+  for (const auto& loop : loops)
+    for (size_t i = 0; i < loop.size(); ++i) {
+      boundary.push_back(points[loop[i]]);
+      vertex.push_back(loop[i]);
+      perimeter += (points[loop[(i + 1) % loop.size()]] - points[loop[i]]).norm();
+    }
+  const NearestVertex nearest(boundary, std::max({clearance, perimeter / boundary.size(), 1e-300}));
+  std::vector<double> z;
+  for (size_t i = first; i < points.size(); ++i) z.push_back(surface.V[vertex[nearest(points[i])]].z() - lift);
+  return z;
+}
+
+// Lowers every vertex of `out` under the balls of radius r centred on the
+// surface's vertices: z <= p.z - sqrt(r^2 - d^2) for each surface vertex p at
+// distance d < r in the plane. Lowering the surface by r alone keeps r only
+// where it is flat: near a seam the surface is steep in its own frame (the
+// seam is where it stops facing d), and a point r below it there is hardly
+// farther than the seam itself.
+void lowerUnderBalls(const TriMesh& surface, double r, TriMesh& out) {
+  std::vector<Vec2> points;
+  for (const Vec3& p : surface.V) points.push_back(p.head<2>());
+  const auto cellOf = [r](const Vec2& p) {
+    return std::make_pair(static_cast<int64_t>(std::floor(p.x() / r)), static_cast<int64_t>(std::floor(p.y() / r)));
+  };
+  std::vector<std::pair<std::pair<int64_t, int64_t>, int>> cells;
+  for (size_t i = 0; i < points.size(); ++i) cells.emplace_back(cellOf(points[i]), static_cast<int>(i));
+  std::sort(cells.begin(), cells.end());
+  for (Vec3& q : out.V) {
+    const auto [cx, cy] = cellOf(q.head<2>());
+    for (int64_t y = cy - 1; y <= cy + 1; ++y)
+      for (int64_t x = cx - 1; x <= cx + 1; ++x) {
+        auto it = std::lower_bound(cells.begin(), cells.end(), std::make_pair(std::make_pair(x, y), -1));
+        for (; it != cells.end() && it->first == std::make_pair(x, y); ++it) {
+          const Vec3& p = surface.V[it->second];
+          const double d2 = (p.head<2>() - q.head<2>()).squaredNorm();
+          if (d2 < r * r) q.z() = std::min(q.z(), p.z() - std::sqrt(r * r - d2));
+        }
+      }
+  }
+}
 
 }  // namespace
 
@@ -79,37 +159,13 @@ std::optional<TriMesh> offsetFootprintSurface(const TriMesh& surface, double cle
   const std::vector<std::vector<int>> loops = boundaryLoops(surface);
   if (loops.empty()) return fail("its boundary loops touch at a vertex (or it has none)");
 
-  // Clipper works on integers: the footprint and its offset fit in +-1e9 (its
-  // fast range), a resolution of ~1e-9 of the size.
   Vec2 lo = surface.V[loops[0][0]].head<2>(), hi = lo;
   for (const auto& loop : loops)
     for (const int v : loop) lo = lo.cwiseMin(surface.V[v].head<2>()), hi = hi.cwiseMax(surface.V[v].head<2>());
-  const Vec2 origin = 0.5 * (lo + hi);
-  const double scale = 1e9 / (0.5 * (hi - lo).maxCoeff() + 4.0 * clearance);
-  ClipperLib::Paths paths;
-  for (const auto& loop : loops) {
-    ClipperLib::Path path;
-    for (const int v : loop) {
-      const Vec2 p = (surface.V[v].head<2>() - origin) * scale;
-      path.emplace_back(std::llround(p.x()), std::llround(p.y()));
-    }
-    paths.push_back(std::move(path));
-  }
-  // Mitred joins (a corner's offset is a point, not an arc: no new vertices
-  // on a noisy seam's every convex vertex); the limit squares off only spikes.
-  ClipperLib::ClipperOffset offset(/*miterLimit=*/2.0);
-  offset.AddPaths(paths, ClipperLib::jtMiter, ClipperLib::etClosedPolygon);
-  ClipperLib::Paths grown;
-  offset.Execute(grown, clearance * scale);
-  // Strictly simple loops (no two touching at a vertex), without the
-  // near-duplicate vertices rounding leaves.
-  ClipperLib::Clipper simplify;
-  simplify.StrictlySimple(true);
-  simplify.AddPaths(grown, ClipperLib::ptSubject, true);
-  simplify.Execute(ClipperLib::ctUnion, grown, ClipperLib::pftNonZero, ClipperLib::pftNonZero);
-  ClipperLib::CleanPolygons(grown);
-  grown.erase(std::remove_if(grown.begin(), grown.end(), [](const ClipperLib::Path& p) { return p.size() < 3; }),
-              grown.end());
+  IntegerFrame frame;
+  frame.origin = 0.5 * (lo + hi);
+  frame.scale = 1e9 / (0.5 * (hi - lo).maxCoeff() + 4.0 * clearance);
+  const ClipperLib::Paths grown = offsetLoops(surface, loops, frame, clearance);
   if (grown.empty()) return fail("the offset footprint is empty");
 
   // The band between the loops: points are the surface's vertices, then the
@@ -125,7 +181,7 @@ std::optional<TriMesh> offsetFootprintSurface(const TriMesh& surface, double cle
     std::vector<int> cycle;
     for (const ClipperLib::IntPoint& q : path) {
       cycle.push_back(static_cast<int>(points.size()));
-      points.push_back(origin + Vec2(static_cast<double>(q.X), static_cast<double>(q.Y)) / scale);
+      points.push_back(frame.toPlane(q));
     }
     distinct += cycle.size();
     cycles.push_back(std::move(cycle));
@@ -141,16 +197,9 @@ std::optional<TriMesh> offsetFootprintSurface(const TriMesh& surface, double cle
   TriMesh out;
   out.V = surface.V;
   for (Vec3& p : out.V) p.z() -= lift;
-  std::vector<Vec2> boundary;
-  std::vector<int> boundaryVertex;
-  for (const auto& loop : loops)
-    for (const int v : loop) boundary.push_back(points[v]), boundaryVertex.push_back(v);
-  // About one boundary vertex per cell, but no finer than the clearance (the
-  // offset vertices lie about that far out).
-  const double cell = std::max({clearance, (hi - lo).maxCoeff() / std::sqrt(double(boundary.size())), 1e-300});
-  const NearestVertex nearest(boundary, cell);
-  for (size_t i = nv; i < points.size(); ++i)
-    out.V.emplace_back(points[i].x(), points[i].y(), surface.V[boundaryVertex[nearest(points[i])]].z() - lift);
+  const std::vector<double> z = bandHeights(surface, loops, points, nv, clearance, lift);
+  for (size_t i = nv; i < points.size(); ++i) out.V.emplace_back(points[i].x(), points[i].y(), z[i - nv]);
+  lowerUnderBalls(surface, clearance, out);
   out.F = surface.F;
   out.F.insert(out.F.end(), band.begin(), band.end());
   return out;

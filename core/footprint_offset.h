@@ -10,9 +10,11 @@
 // (core/height_field_solid.h, moldBlock) a valid solid, whatever the seam's
 // shape. Moving the boundary vertices outward instead folds the surface
 // wherever the seam is jagged on the scale of the clearance.
-// The whole surface is lowered by the clearance too, so every point of a
-// piece carved by the sweep is at least the clearance from the sweeping
-// piece. Where the carved piece's cavity runs on beside the seam within that
+// The whole surface is lowered under balls of the clearance's radius centred
+// on its vertices, so a piece carved by the sweep keeps the clearance from
+// the sweeping piece across the walls and below the surface, steep parts
+// included (between vertices, and along a seam that drops steeply in this
+// frame, the true distance can be less; core/mold.cpp measures it). Where the carved piece's cavity runs on beside the seam within that
 // distance (its part meets the earlier one at an inside corner), the strip is
 // carved off with it: the mold reports the loss (cavity coverage).
 #pragma once
@@ -28,7 +30,9 @@ namespace parting {
 /// seen from +z, boundary loops simple and disjoint in projection) lowered by
 /// `lift`, with a band out to its footprint offset by `clearance`: a vertex on
 /// the offset boundary has the height of the nearest boundary vertex, also
-/// lowered by `lift` (the caller passes the clearance).
+/// lowered by `lift`. Then every vertex goes under the balls of radius
+/// `clearance` centred on the surface's vertices (where the surface is steep,
+/// a lift alone keeps almost no distance from it).
 /// Vertices 0..#surface.V-1 are the surface's (lowered), then the band's;
 /// faces the surface's, then the band's, all counter-clockwise seen from +z.
 /// Nothing, with `problem` set, when the boundary loops cannot be traced (two

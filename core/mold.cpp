@@ -19,6 +19,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <memory>
 
 namespace parting {
@@ -103,10 +104,11 @@ struct Sweep {
 };
 
 // With an asked clearance the footprint is offset (core/footprint_offset.h):
-// exact to the clearance whatever the seam's shape. Without one, and where
-// the offset fails, the boundary vertices move out (grownSurface): enough for
-// the default hair's breadth, which only has to keep the corefinement off
-// exact contacts.
+// a valid sweep whatever the seam's shape, the clearance kept across its
+// walls and below the surface (measureGaps checks the result). Without one,
+// and where the offset fails, the boundary vertices move out (grownSurface):
+// enough for the default hair's breadth, which only has to keep the
+// corefinement off exact contacts.
 std::vector<Sweep> makeSweeps(const std::vector<TriMesh>& surfaces, const std::vector<MoldPiece>& pieces,
                               const std::vector<char>& validBlock, const Vec3& lo, const Vec3& hi, double wall,
                               double margin, bool offsetFootprint) {
@@ -426,6 +428,53 @@ void addKeys(const std::vector<TriMesh>& parts, const std::vector<Vec3>& directi
   r.removability = unkeyed;
 }
 
+// The gap between each piece and the earlier pieces whose path carved it, on
+// the final solids: the least distance from the vertices of either to the
+// other's surface, leaving out the vertices within the piece's clearance of
+// the cast: along the parting line every two neighbouring pieces meet (that
+// is where the mold closes), and the clearance is about the faces they slide
+// along. The sweeps keep the clearance across their walls and below the
+// surface; between vertices, where a seam drops steeply, or where a footprint
+// could not be offset, the true distance is smaller, and an asked clearance
+// that is not met is reported (`clearanceProblem`).
+struct CarvedBy {
+  int piece = -1;
+  std::string offsetProblem;  ///< why that piece's footprint could not be offset (empty = it was, or none asked)
+};
+
+void measureGaps(const std::vector<TriMesh>& parts, const std::vector<std::vector<CarvedBy>>& carvedBy, double asked,
+                 MoldResult& r) {
+  const SolidQuery cast(castSurface(parts, nullptr));
+  std::vector<std::unique_ptr<SolidQuery>> queries(r.pieces.size());
+  const auto query = [&](int i) -> const SolidQuery& {
+    if (!queries[i]) queries[i] = std::make_unique<SolidQuery>(r.pieces[i].solid);
+    return *queries[i];
+  };
+  for (size_t j = 0; j < r.pieces.size(); ++j) {
+    MoldPiece& piece = r.pieces[j];
+    piece.clearanceProblem.clear();
+    for (const auto& [e, offsetProblem] : carvedBy[j]) {
+      if (piece.solid.F.empty() || r.pieces[e].solid.F.empty()) continue;
+      double least = std::numeric_limits<double>::infinity();
+      Vec3 at = Vec3::Zero();
+      for (const auto& [from, to] : {std::pair<int, int>{static_cast<int>(j), e}, {e, static_cast<int>(j)}})
+        for (const Vec3& p : r.pieces[from].solid.V) {
+          const double d = query(to).distance(p);
+          if (d < least && cast.distance(p) >= piece.clearance) least = d, at = p;
+        }
+      if (!std::isfinite(least)) continue;  // they meet only along the parting line
+      if (piece.gap < 0.0 || least < piece.gap) piece.gap = least;
+      if (asked > 0.0 && least < 0.99 * asked && piece.clearanceProblem.empty()) {
+        char text[160];
+        std::snprintf(text, sizeof text, "only %.3g from piece %d near (%.4g, %.4g, %.4g), less than the clearance %.3g",
+                      least, e, at.x(), at.y(), at.z(), asked);
+        piece.clearanceProblem = text;
+        if (!offsetProblem.empty()) piece.clearanceProblem += " (its footprint could not be offset: " + offsetProblem + ")";
+      }
+    }
+  }
+}
+
 }  // namespace
 
 MoldResult moldParts(const std::vector<TriMesh>& parts, const std::vector<Vec3>& directions,
@@ -454,11 +503,14 @@ MoldResult moldParts(const std::vector<TriMesh>& parts, const std::vector<Vec3>&
   std::vector<char> validBlock(count);
   for (int i = 0; i < count; ++i) validBlock[i] = r.pieces[i].carveProblem.empty();
   const double diagonal = (hi - lo).norm();
-  // An asked clearance is a least gap: a retry widens it (and says so in the piece's clearance).
+  // An asked clearance is a least gap: a retry widens it (and says so in the
+  // piece's clearance). Never below the default margin, which keeps the
+  // corefinement off exact contacts and the removal rays' offset clear.
   const bool asked = settings.clearance > 0.0;
-  const double base = asked ? settings.clearance : kSweepLift * diagonal;
+  const double base = std::max(settings.clearance, kSweepLift * diagonal);
   const double margins[] = {base, (asked ? 2 : 4) * base, (asked ? 4 : 16) * base};
   std::vector<std::vector<Sweep>> sweeps(std::size(margins));
+  std::vector<std::vector<CarvedBy>> carvedBy(count);  // the earlier pieces whose sweep reached each block
   for (int rank = 0; rank < count; ++rank) {
     const int j = order[rank];
     MoldPiece& piece = r.pieces[j];
@@ -475,18 +527,17 @@ MoldResult moldParts(const std::vector<TriMesh>& parts, const std::vector<Vec3>&
           problem.empty() ? carve(blocks[j], earlier, sweeps[attempt], diagonal, progress, &problem) : blocks[j]);
       piece.solidCheck = checkSolid(solid);
       piece.solid = solid;
-      // The least any earlier piece's sweep was grown by (a quarter of the
-      // margin where the margin folded it): the gap it surely keeps.
+      // The least margin of the earlier sweeps that reach the block (a
+      // quarter of it where the margin folded a sweep): the gap the keys'
+      // grooves allow for. The gap itself is measured on the final solids.
       piece.clearance = margins[attempt];
-      piece.clearanceProblem.clear();
+      carvedBy[j].clear();
+      const auto box = boundingBox(blocks[j]);
       for (const int e : earlier) {
         const Sweep& sweep = sweeps[attempt][e];
-        if (!sweep.problem.empty()) continue;
+        if (!sweep.problem.empty() || !boxesOverlap(box, sweep.box)) continue;
         piece.clearance = std::min(piece.clearance, sweep.grown);
-        // Only a sweep that touches this piece's block can leave it less gap.
-        if (asked && sweep.grown < settings.clearance && boxesOverlap(boundingBox(blocks[j]), sweep.box))
-          piece.clearanceProblem = "piece " + std::to_string(e) + "'s sweep could not be offset (" +
-                                   sweep.offsetProblem + "): the gap to it is only " + std::to_string(sweep.grown);
+        carvedBy[j].push_back({e, sweep.offsetProblem});
       }
       piece.carveProblem = problem;
       if (piece.solidCheck.ok() || !blockProblem.empty() || earlier.empty()) break;
@@ -499,6 +550,7 @@ MoldResult moldParts(const std::vector<TriMesh>& parts, const std::vector<Vec3>&
   r.removability = moldRemovability(pieceSolids(r.pieces), parts, directions, settings.removability, progress);
   if (settings.keys) addKeys(parts, directions, settings, diagonal, progress, r);
   dropCoveredVents(r);  // on the final solids: carving and keys may both reach over a vent
+  measureGaps(parts, carvedBy, asked ? settings.clearance : 0.0, r);
   return r;
 }
 

@@ -102,7 +102,11 @@ struct MoldPiece {
   double clearance = 0.0;   ///< the least margin the earlier pieces' sweeps were grown by: the gap it keeps
                             ///< from them (model units; at least the asked clearance unless a sweep could
                             ///< not be offset, see clearanceProblem)
-  std::string clearanceProblem;  ///< why an earlier piece's sweep keeps less than the asked clearance (empty = none)
+  double gap = -1.0;        ///< measured on the final solids: the least distance between this piece and the earlier
+                            ///< pieces whose path carved it, from the vertices of either to the other's surface,
+                            ///< leaving out those within `clearance` of the cast (the parting line, where all
+                            ///< neighbours meet); model units, -1 when no such pair was measured
+  std::string clearanceProblem;  ///< where `gap` is below the asked clearance (empty = met, or none asked)
   double cavityCoverage = 1.0;  ///< share of its part's area the piece still molds; below kMinCavityCoverage
                                 ///< the carving took part of the cavity (an earlier piece's path crosses the
                                 ///< part, as at an inside corner between parts) and the mold is incomplete

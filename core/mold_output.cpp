@@ -42,6 +42,7 @@ json pieceJson(int id, const MoldPiece& p) {
             {"spout", p.spout},
             {"carve_rank", p.carveRank},
             {"clearance", p.clearance},
+            {"gap", p.gap >= 0.0 ? json(p.gap) : json(nullptr)},
             {"cavity_coverage", p.cavityCoverage},
             {"solid_check", p.solidCheck.toJson()}};
   if (p.spout || !p.spoutProblem.empty()) j["spout_at"] = vec(p.spoutAt);

@@ -17,9 +17,9 @@
 namespace parting {
 
 /// Takes the faces flagged kFlipped in the own set of each part in `badParts`
-/// (parts[p].label) and lying in that part out of every set whose direction
-/// is within 60 degrees of the part's: neighbouring directions absorb the same
-/// fold. A face that an earlier round already took (`takenBefore`, one entry
+/// (parts[p].label) and lying in that part out of every set that flags them
+/// flipped too and whose direction is within 60 degrees of the part's:
+/// neighbouring directions absorb the same fold. A face that an earlier round already took (`takenBefore`, one entry
 /// per face, grown and updated here) leaves every set that flags it flipped,
 /// whatever its direction: the fold moved to a label farther away and failed
 /// there too. A face always keeps its last entry; occlusion flags stay as they

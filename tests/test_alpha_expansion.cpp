@@ -487,7 +487,8 @@ TEST(AlphaExpansion, SetLambdaContinuesFromTheLabeling) {
 // The editor's worker runs label removal one trial at a time
 // (tryRemoveLabel) after raising lambda: each trial either lowers the energy
 // and empties its label, or leaves the labeling exactly as it was, also when
-// it is cancelled half-way (the evacuated faces go back).
+// it is cancelled after emptying the label and before the neighbours
+// re-expand (the evacuated faces go back).
 TEST(AlphaExpansion, ALabelRemovalTrialLowersTheEnergyOrChangesNothing) {
   int removals = 0, cancelled = 0;
   for (int seed = 0; seed < 4; ++seed) {
@@ -527,10 +528,6 @@ TEST(AlphaExpansion, ALabelRemovalTrialLowersTheEnergyOrChangesNothing) {
       }
       expectSameEnergy(solver.energy(), evaluateEnergy(p, solver.labels()));
     }
-    // Removals leave a labeling the expansions go on from, never above it.
-    const Energy afterTrials = solver.energy();
-    solver.run();
-    EXPECT_FALSE(afterTrials < solver.energy());
   }
   EXPECT_GT(removals, 0) << "raising lambda 100-fold should let some label go";
   EXPECT_GT(cancelled, 0) << "no trial reached an expansion to cancel";

@@ -58,6 +58,19 @@ double distanceOutsideUnitSquare(const Vec3& p) {
   return std::hypot(dx, dy);
 }
 
+// Every band vertex has the height of the nearest boundary vertex (brute
+// force over the surface's boundary), lowered by `lift`.
+void expectBandHeights(const TriMesh& surface, const TriMesh& grown, double lift) {
+  std::vector<int> boundary;
+  for (const auto& [a, b] : boundaryEdges(surface)) boundary.push_back(a);
+  for (int v = surface.numVertices(); v < grown.numVertices(); ++v) {
+    int best = boundary[0];
+    for (const int b : boundary)
+      if ((surface.V[b] - grown.V[v]).head<2>().norm() < (surface.V[best] - grown.V[v]).head<2>().norm()) best = b;
+    EXPECT_NEAR(grown.V[v].z(), surface.V[best].z() - lift, 1e-12) << "band vertex " << v;
+  }
+}
+
 void expectHeightFieldWithValidBlock(const TriMesh& grown) {
   for (const Face& t : grown.F) ASSERT_GT(signedArea2D(grown, t), 0.0) << "a face is not counter-clockwise from +z";
   double top = -1e300;
@@ -83,6 +96,7 @@ TEST(FootprintOffset, ASquareGrowsByTheClearanceWithMitredCorners) {
   }
   // The surface itself and the band are lowered by the lift.
   for (int v = 0; v < surface.numVertices(); ++v) EXPECT_DOUBLE_EQ(grown->V[v].z(), surface.V[v].z() - c);
+  expectBandHeights(surface, *grown, c);
   EXPECT_EQ(std::vector<Face>(grown->F.begin(), grown->F.begin() + surface.numFaces()), surface.F);
 }
 
@@ -121,6 +135,7 @@ TEST(FootprintOffset, AJaggedRimStillGivesAValidBlock) {
   const auto grown = offsetFootprintSurface(surface, 0.05, 0.05, &problem);
   ASSERT_TRUE(grown) << problem;
   expectHeightFieldWithValidBlock(*grown);
+  expectBandHeights(surface, *grown, 0.05);
   // Every band vertex on the offset rim lies at least the clearance out of
   // the outermost rim radius' inner circle, and within twice the clearance
   // plus the jag of the unit circle.

@@ -195,11 +195,14 @@ TEST(Mold, AClearanceKeepsThePiecesApartByAtLeastIt) {
   const TriMesh floor = gridPatch(Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(0, 1, 0), n);
   const TriMesh wall = gridPatch(Vec3(0, 0, 0), Vec3(0, 1, 0), Vec3(-1, 0, 1), n);
   const std::vector<Vec3> pulls = {Vec3::UnitZ(), Vec3(1, 0, 1).normalized()};
+  // Vertices of either piece to the other's surface, independently of the
+  // mold's own measurement.
   const auto gap = [&](const MoldResult& r) {
-    const int first = r.pieces[0].carveRank == 0 ? 0 : 1, second = 1 - first;
-    const SolidQuery earlier(r.pieces[first].solid);
     double least = 1e300;
-    for (const Vec3& p : r.pieces[second].solid.V) least = std::min(least, earlier.distance(p));
+    for (int from = 0; from < 2; ++from) {
+      const SolidQuery other(r.pieces[1 - from].solid);
+      for (const Vec3& p : r.pieces[from].solid.V) least = std::min(least, other.distance(p));
+    }
     return least;
   };
   MoldOptions o;
@@ -218,11 +221,43 @@ TEST(Mold, AClearanceKeepsThePiecesApartByAtLeastIt) {
               gap(tight), gap(r), r.pieces[0].cavityCoverage, r.pieces[1].cavityCoverage);
   EXPECT_LT(gap(tight), 0.3 * 0.03);
   EXPECT_GE(gap(r), 0.03 * 0.99);
-  EXPECT_DOUBLE_EQ(r.pieces[r.pieces[0].carveRank == 0 ? 1 : 0].clearance, 0.03);
+  const MoldPiece& later = r.pieces[r.pieces[0].carveRank == 0 ? 1 : 0];
+  EXPECT_DOUBLE_EQ(later.clearance, 0.03);
+  EXPECT_NEAR(later.gap, gap(r), 1e-12) << "the mold measures the same gap";
   // The gap takes the strip of the second cavity that lies within it of the
   // first piece's path, no more: here the wall leans away from the floor's.
   for (const MoldPiece& p : r.pieces) EXPECT_GT(p.cavityCoverage, 0.9);
   EXPECT_LT(totalVolume(r), totalVolume(tight));
+}
+
+TEST(Mold, WithASeamDroppingAlongItTheMeasuredGapAndTheReportAgree) {
+  // The floor and wall again, but the wall (carved first, the larger) pulled
+  // along a direction leaning along the seam (60 degrees from its normal;
+  // still a height field), so the seam drops steeply in its frame. The sweep
+  // keeps the clearance across its walls and below the surface, not
+  // necessarily along such a seam; whatever the geometry gives (here the full
+  // clearance), the measured gap and the report agree.
+  const int n = 8;
+  const TriMesh floor = gridPatch(Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(0, 1, 0), n);
+  const TriMesh wall = gridPatch(Vec3(0, 0, 0), Vec3(0, 1, 0), Vec3(-1, 0, 1), n);
+  MoldOptions o;
+  o.wall = 0.25;
+  o.spout = false;
+  o.keys = false;
+  o.clearance = 0.03;
+  const std::vector<Vec3> pulls = {Vec3::UnitZ(),
+                                   (Vec3(1, 0, 1).normalized() + Vec3(0, std::sqrt(3.0), 0)).normalized()};
+  const MoldResult r = moldParts({floor, wall}, pulls, resolveMoldOptions(o, 1.0));
+  int measured = 0;
+  for (const MoldPiece& p : r.pieces) {
+    EXPECT_TRUE(p.solidCheck.ok()) << p.solidCheck.problem;
+    if (p.gap < 0.0) continue;
+    ++measured;
+    EXPECT_EQ(p.gap < 0.99 * 0.03, !p.clearanceProblem.empty()) << p.gap << ": " << p.clearanceProblem;
+    std::printf("leaning pull: gap %.4g (clearance 0.03)%s%s\n", p.gap, p.clearanceProblem.empty() ? "" : ": ",
+                p.clearanceProblem.c_str());
+  }
+  EXPECT_EQ(measured, 1) << "the piece carved second has a gap to the first";
 }
 
 TEST(Mold, KeysSitOnTheContactFaceAndThePiecesStillComeOff) {
