@@ -19,6 +19,7 @@
 #include <chrono>
 #include <cstdlib>
 #include <fstream>
+#include <functional>
 #include <set>
 #include <thread>
 
@@ -181,15 +182,22 @@ TEST(ConstraintCheck, FlagsRegionsNoSetContains) {
   EXPECT_NE(issues[0].message.find("no-seam region"), std::string::npos);
 }
 
-/// Waits until the worker converged for constraint version `version` (or times out).
-std::shared_ptr<const Snapshot> waitConverged(const OptimizationWorker& worker, uint64_t version, double timeout) {
+/// Waits until the idle worker's snapshot says converged and `matches` (or times out).
+std::shared_ptr<const Snapshot> waitConvergedWhere(const OptimizationWorker& worker,
+                                                   const std::function<bool(const Snapshot&)>& matches,
+                                                   double timeout) {
   const auto start = Clock::now();
   while (std::chrono::duration<double>(Clock::now() - start).count() < timeout) {
     auto snap = worker.latest();
-    if (snap->converged && snap->constraintsVersion == version && worker.idle()) return snap;
+    if (snap->converged && matches(*snap) && worker.idle()) return snap;
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
   return nullptr;
+}
+
+/// Waits until the worker converged for constraint version `version` (or times out).
+std::shared_ptr<const Snapshot> waitConverged(const OptimizationWorker& worker, uint64_t version, double timeout) {
+  return waitConvergedWhere(worker, [&](const Snapshot& s) { return s.constraintsVersion == version; }, timeout);
 }
 
 PipelineOptions fastOptions() {
@@ -261,13 +269,7 @@ TEST(Worker, StrokeAcrossASeamIsHonouredIncrementally) {
 /// Waits until the worker converged for options version `version` (or times out).
 std::shared_ptr<const Snapshot> waitConvergedOptions(const OptimizationWorker& worker, uint64_t version,
                                                      double timeout) {
-  const auto start = Clock::now();
-  while (std::chrono::duration<double>(Clock::now() - start).count() < timeout) {
-    auto snap = worker.latest();
-    if (snap->converged && snap->optionsVersion == version && worker.idle()) return snap;
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
-  }
-  return nullptr;
+  return waitConvergedWhere(worker, [&](const Snapshot& s) { return s.optionsVersion == version; }, timeout);
 }
 
 int partsOf(const std::vector<int>& labels) {

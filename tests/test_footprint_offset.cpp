@@ -5,6 +5,7 @@
 #include "core/footprint_offset.h"
 
 #include "core/height_field_solid.h"
+#include "core/parts.h"
 #include "core/solid_check.h"
 
 #include <gtest/gtest.h>
@@ -29,16 +30,8 @@ TriMesh heightGrid(int n, const std::function<double(double, double)>& h,
       m.F.push_back({id(i, j), id(i + 1, j), id(i + 1, j + 1)});
       m.F.push_back({id(i, j), id(i + 1, j + 1), id(i, j + 1)});
     }
-  // Drop the vertices no face uses (the hole's).
-  std::vector<int> remap(m.V.size(), -1);
-  TriMesh out;
-  for (Face& t : m.F)
-    for (int& v : t) {
-      if (remap[v] < 0) remap[v] = out.numVertices(), out.V.push_back(m.V[v]);
-      v = remap[v];
-    }
-  out.F = m.F;
-  return out;
+  // Without the vertices no face uses (the hole's).
+  return extractPartMesh(m, std::vector<int>(m.F.size(), 0), 0);
 }
 
 double signedArea2D(const TriMesh& m, const Face& t) {
