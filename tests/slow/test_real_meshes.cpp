@@ -110,5 +110,37 @@ INSTANTIATE_TEST_SUITE_P(Shared, RealMesh,
                            return name;
                          });
 
+// --clearance on a scan cut into many parts (fertility, 33 pieces): every
+// piece is still a valid solid and every measured gap below the clearance is
+// reported. The sweeps' cuts once left coincident vertices that crashed
+// CGAL's corefinement here (the process died with SIGSEGV). About 30 s.
+TEST(RealMeshMold, FertilityWithAClearanceGivesValidPiecesAndReportsEveryShortGap) {
+  const auto path = test::sharedMesh("fertility.ply");
+  if (!path) GTEST_SKIP() << "fertility.ply not found";
+  const std::string out = test::scratchDir("real_meshes_fertility_clearance") + "/out";
+  std::string log;
+  const double clearance = 0.4;  // 0.2% of fertility's longest side
+  const int rc = test::runCommand(test::partingExecutable() + " segment '" + *path + "' -o '" + out +
+                                      "' --directions 200 --restarts 2 --clearance " + std::to_string(clearance) +
+                                      " --quiet",
+                                  &log);
+  ASSERT_EQ(rc, 0) << log;
+  nlohmann::json result;
+  std::ifstream(out + "/result.json") >> result;
+  int measured = 0, short_ = 0;
+  for (const nlohmann::json& part : result.at("parts")) {
+    const nlohmann::json& mold = part.at("mold");
+    EXPECT_TRUE(mold.at("solid_check").at("ok").get<bool>()) << mold.at("solid_check").dump();
+    if (mold.at("gap").is_null()) continue;
+    ++measured;
+    const bool below = mold.at("gap").get<double>() < 0.99 * clearance;
+    short_ += below;
+    EXPECT_EQ(below, mold.contains("clearance_problem")) << part.dump();
+  }
+  std::printf("fertility --clearance %.2f: %d gaps measured, %d below the clearance (reported)\n", clearance,
+              measured, short_);
+  EXPECT_GT(measured, 0);
+}
+
 }  // namespace
 }  // namespace parting
