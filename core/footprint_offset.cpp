@@ -14,38 +14,51 @@ namespace parting {
 
 namespace {
 
-// Nearest-vertex queries on the boundary: the occupied cells of a uniform
-// grid, sorted by key (memory O(#points) whatever the cell size), searched
-// ring by ring. With cells at least the mean boundary edge long and the
-// queries within a few cells of the boundary, a query visits a few cells of
-// a few points each.
-class NearestVertex {
+// Points in the occupied cells of a uniform grid, sorted by cell key (memory
+// O(#points) whatever the cell size). Nearest-point queries search ring by
+// ring: with cells at least the mean boundary edge long and the queries
+// within a few cells of the boundary, a query visits a few cells of a few
+// points each.
+class PointGrid {
  public:
-  NearestVertex(const std::vector<Vec2>& points, double cell) : points_(points), cell_(cell) {
+  PointGrid(const std::vector<Vec2>& points, double cell) : points_(points), cell_(cell) {
     items_.reserve(points.size());
     for (size_t i = 0; i < points.size(); ++i) items_.emplace_back(key(cellX(points[i]), cellY(points[i])), int(i));
     std::sort(items_.begin(), items_.end());
   }
 
   /// Index of the point nearest to q.
-  int operator()(const Vec2& q) const {
+  int nearest(const Vec2& q) const {
     const int64_t cx = cellX(q), cy = cellY(q);
     int best = -1;
     double bestDist = std::numeric_limits<double>::infinity();
+    const auto consider = [&](int i) {
+      const double d = (points_[i] - q).norm();
+      if (d < bestDist) bestDist = d, best = i;
+    };
+    // A point in ring r (cells r away) is at least (r - 1) cells from q.
     for (int64_t ring = 0; best < 0 || (ring - 1) * cell_ <= bestDist; ++ring)
-      for (int64_t y = cy - ring; y <= cy + ring; ++y)
-        for (int64_t x = cx - ring; x <= cx + ring; x += (y == cy - ring || y == cy + ring) ? 1 : 2 * ring) {
-          auto it = std::lower_bound(items_.begin(), items_.end(), std::make_pair(key(x, y), -1));
-          for (; it != items_.end() && it->first == key(x, y); ++it) {
-            const double d = (points_[it->second] - q).norm();
-            if (d < bestDist) bestDist = d, best = it->second;
-          }
-          if (ring == 0) break;
-        }
+      for (int64_t y = cy - ring; y <= cy + ring; ++y) {
+        const bool edgeRow = y == cy - ring || y == cy + ring;
+        for (int64_t x = cx - ring; x <= cx + ring; x += edgeRow || ring == 0 ? 1 : 2 * ring) visitCell(x, y, consider);
+      }
     return best;
   }
 
+  /// Calls visit(i) for every point within one cell of q's (all within `cell` of q among them).
+  template <class Visit>
+  void forEachNear(const Vec2& q, const Visit& visit) const {
+    const int64_t cx = cellX(q), cy = cellY(q);
+    for (int64_t y = cy - 1; y <= cy + 1; ++y)
+      for (int64_t x = cx - 1; x <= cx + 1; ++x) visitCell(x, y, visit);
+  }
+
  private:
+  template <class Visit>
+  void visitCell(int64_t x, int64_t y, const Visit& visit) const {
+    auto it = std::lower_bound(items_.begin(), items_.end(), std::make_pair(key(x, y), -1));
+    for (; it != items_.end() && it->first == key(x, y); ++it) visit(it->second);
+  }
   int64_t cellX(const Vec2& p) const { return static_cast<int64_t>(std::floor(p.x() / cell_)); }
   int64_t cellY(const Vec2& p) const { return static_cast<int64_t>(std::floor(p.y() / cell_)); }
   // Cells stay within +-2^31 (the footprint is at most ~1e9 cells across, see the Clipper scale).
@@ -112,9 +125,9 @@ std::vector<double> bandHeights(const TriMesh& surface, const std::vector<std::v
       vertex.push_back(loop[i]);
       perimeter += (points[loop[(i + 1) % loop.size()]] - points[loop[i]]).norm();
     }
-  const NearestVertex nearest(boundary, std::max({clearance, perimeter / boundary.size(), 1e-300}));
+  const PointGrid grid(boundary, std::max({clearance, perimeter / boundary.size(), 1e-300}));
   std::vector<double> z;
-  for (size_t i = first; i < points.size(); ++i) z.push_back(surface.V[vertex[nearest(points[i])]].z() - lift);
+  for (size_t i = first; i < points.size(); ++i) z.push_back(surface.V[vertex[grid.nearest(points[i])]].z() - lift);
   return z;
 }
 
@@ -127,24 +140,13 @@ std::vector<double> bandHeights(const TriMesh& surface, const std::vector<std::v
 void lowerUnderBalls(const TriMesh& surface, double r, TriMesh& out) {
   std::vector<Vec2> points;
   for (const Vec3& p : surface.V) points.push_back(p.head<2>());
-  const auto cellOf = [r](const Vec2& p) {
-    return std::make_pair(static_cast<int64_t>(std::floor(p.x() / r)), static_cast<int64_t>(std::floor(p.y() / r)));
-  };
-  std::vector<std::pair<std::pair<int64_t, int64_t>, int>> cells;
-  for (size_t i = 0; i < points.size(); ++i) cells.emplace_back(cellOf(points[i]), static_cast<int>(i));
-  std::sort(cells.begin(), cells.end());
-  for (Vec3& q : out.V) {
-    const auto [cx, cy] = cellOf(q.head<2>());
-    for (int64_t y = cy - 1; y <= cy + 1; ++y)
-      for (int64_t x = cx - 1; x <= cx + 1; ++x) {
-        auto it = std::lower_bound(cells.begin(), cells.end(), std::make_pair(std::make_pair(x, y), -1));
-        for (; it != cells.end() && it->first == std::make_pair(x, y); ++it) {
-          const Vec3& p = surface.V[it->second];
-          const double d2 = (p.head<2>() - q.head<2>()).squaredNorm();
-          if (d2 < r * r) q.z() = std::min(q.z(), p.z() - std::sqrt(r * r - d2));
-        }
-      }
-  }
+  const PointGrid grid(points, r);
+  for (Vec3& q : out.V)
+    grid.forEachNear(q.head<2>(), [&](int i) {
+      const Vec3& p = surface.V[i];
+      const double d2 = (p.head<2>() - q.head<2>()).squaredNorm();
+      if (d2 < r * r) q.z() = std::min(q.z(), p.z() - std::sqrt(r * r - d2));
+    });
 }
 
 }  // namespace

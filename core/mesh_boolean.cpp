@@ -43,6 +43,14 @@ std::optional<TriMesh> corefine(const TriMesh& a, const TriMesh& b, const Operat
 
 }  // namespace
 
+int firstDegenerateFace(const TriMesh& m) {
+  using Simple = CGAL::Exact_predicates_inexact_constructions_kernel;
+  const auto p = [&](int v) { return Simple::Point_3(m.V[v].x(), m.V[v].y(), m.V[v].z()); };
+  for (int f = 0; f < m.numFaces(); ++f)
+    if (CGAL::collinear(p(m.F[f][0]), p(m.F[f][1]), p(m.F[f][2]))) return f;
+  return -1;
+}
+
 std::optional<TriMesh> meshDifference(const TriMesh& a, const TriMesh& b, std::string* problem) {
   return corefine(a, b, [](SurfaceMesh& x, SurfaceMesh& y, SurfaceMesh& out) {
     return PMP::corefine_and_compute_difference(x, y, out);

@@ -11,6 +11,12 @@
 
 namespace parting {
 
+/// Index of the first face whose corners are collinear (exact predicate; a
+/// zero-length edge included), -1 when there is none. CGAL 5.5's
+/// corefinement can crash on such faces (it does not throw): where a chain of
+/// cuts could produce them, check before the next one.
+int firstDegenerateFace(const TriMesh& m);
+
 /// a minus b; nullopt, and `problem` says why, when CGAL finds no valid result or throws.
 std::optional<TriMesh> meshDifference(const TriMesh& a, const TriMesh& b, std::string* problem);
 

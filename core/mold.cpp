@@ -156,14 +156,6 @@ bool boxesOverlap(const std::array<Vec3, 2>& a, const std::array<Vec3, 2>& b) {
   return (a[0].array() <= b[1].array()).all() && (b[0].array() <= a[1].array()).all();
 }
 
-bool hasDegenerateFace(const TriMesh& m) {
-  using Simple = CGAL::Exact_predicates_inexact_constructions_kernel;
-  const auto p = [&](int v) { return Simple::Point_3(m.V[v].x(), m.V[v].y(), m.V[v].z()); };
-  for (const Face& t : m.F)
-    if (CGAL::collinear(p(t[0]), p(t[1]), p(t[2]))) return true;
-  return false;
-}
-
 // `block` minus the sweeps of the pieces `earlier`, its short cut edges
 // collapsed. On a failed difference, `problem` says which and the block keeps
 // what was cut so far.
@@ -187,7 +179,7 @@ TriMesh carve(TriMesh block, const std::vector<int>& earlier, const std::vector<
     // next corefinement would get zero-length edges, on which CGAL 5.5
     // crashes (fertility with --clearance). Collapse them after every cut.
     block = collapseShortEdges(*rest, kShortEdge * diagonal);
-    if (hasDegenerateFace(block)) {
+    if (firstDegenerateFace(block) >= 0) {
       *problem = "not carved clear of piece " + std::to_string(i) + ": the cut leaves zero-area faces";
       break;
     }

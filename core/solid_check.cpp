@@ -1,5 +1,6 @@
 #include "core/solid_check.h"
 
+#include "core/mesh_boolean.h"
 #include "core/mesh_io.h"
 
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
@@ -90,14 +91,10 @@ void checkVertices(const TriMesh& m, SolidReport& r) {
 }
 
 void checkDegenerate(const TriMesh& m, SolidReport& r) {
-  r.noDegenerateFaces = true;
-  for (int f = 0; f < m.numFaces(); ++f) {
-    const auto p = [&](int k) { const Vec3& q = m.V[m.F[f][k]]; return Kernel::Point_3(q.x(), q.y(), q.z()); };
-    if (!CGAL::collinear(p(0), p(1), p(2))) continue;
-    r.noDegenerateFaces = false;
-    if (r.problem.empty()) r.problem = "degenerate (zero-area) face " + std::to_string(f) + " at " + at(m.V[m.F[f][0]]);
-    return;
-  }
+  const int f = firstDegenerateFace(m);
+  r.noDegenerateFaces = f < 0;
+  if (f >= 0 && r.problem.empty())
+    r.problem = "degenerate (zero-area) face " + std::to_string(f) + " at " + at(m.V[m.F[f][0]]);
 }
 
 void checkSelfIntersections(const TriMesh& m, SolidReport& r) {
