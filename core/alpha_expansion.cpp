@@ -1288,9 +1288,14 @@ struct AlphaExpansionSolver::Impl {
     bool any = false;
     for (int pass = 0; pass < 4; ++pass) {
       bool removed = false;
-      for (const int beta : labelsBySize())
+      const std::vector<int> candidates = labelsBySize();
+      for (size_t i = 0; i < candidates.size(); ++i) {
+        // Trials can take seconds each on large meshes: say how far the pass is.
+        progress.report("label removal", double(i) / double(candidates.size()));
+        const int beta = candidates[i];
         if (count[beta] > 0 && used.size() > 1 && stats.expansionsRun < stop)
           removed = tryRemoveLabel(beta, progress) || removed;
+      }
       any = any || removed;
       if (!removed) break;
     }
@@ -1298,8 +1303,98 @@ struct AlphaExpansionSolver::Impl {
       sinceImprovement = 0;
       converge(progress, false);
     }
+    progress.report("label removal", 1.0);
     refreshEnergy();
     return static_cast<int>(stats.labelRemovals - before);
+  }
+
+  /// Eq. 7: a face flagged under its label (flipped or occluded there, or
+  /// painted no-seam) may not lie on a seam. Moves every such face that does
+  /// to a label under which it may: a neighbour's label if one contains it
+  /// seam-free (no new label, the seam moves by one face), else the first such
+  /// label in the order. A moved face never needs to move again, but it can put
+  /// a flagged neighbour on a seam, which is queued in turn, so this ends after
+  /// at most one move per face. Faces without any seam-free label stay; the
+  /// search must clear those (and C3's terms, which moving a face alone need not fix).
+  int64_t moveOffForbiddenSeams() {
+    if (!initialized) return 0;
+    const int nf = model->numFaces;
+    std::vector<int> next = labels;
+    std::vector<char> flagged(noSeam.begin(), noSeam.end());
+    const auto neighbour = [&](int f, int k) { return other(model->edges[model->adjEdge[k]], f); };
+    const auto onSeam = [&](int f) {
+      for (int k = model->adjOffset[f]; k < model->adjOffset[f + 1]; ++k)
+        if (next[neighbour(f, k)] != next[f]) return true;
+      return false;
+    };
+    const auto seamFreeIn = [&](int l, int f) {
+      if (!searched(l)) return false;
+      const ModelLabel& L = model->labels[l];
+      const int i = entryOf(L, f);
+      return i >= 0 && LabelingModel::entryAllowed(L.flags[i], mask[f]) &&
+             !LabelingModel::entryNoSeam(L.flags[i], mask[f]);
+    };
+    std::vector<int> queue;
+    std::vector<char> queued(nf, 0);
+    const auto enqueueNeighbours = [&](int f) {
+      for (int k = model->adjOffset[f]; k < model->adjOffset[f + 1]; ++k) {
+        const int g = neighbour(f, k);
+        if (flagged[g] && !queued[g] && next[g] != next[f]) queued[g] = 1, queue.push_back(g);
+      }
+    };
+    for (int f = 0; f < nf; ++f)
+      if (flagged[f] && onSeam(f)) queued[f] = 1, queue.push_back(f);
+    int64_t moved = 0;
+    std::vector<char> pending(nf, 0);
+    while (!queue.empty()) {
+      std::vector<int> farther;  // no neighbour's label takes them seam-free
+      for (size_t q = 0; q < queue.size(); ++q) {  // grows while it is read
+        const int f = queue[q];
+        queued[f] = 0;
+        if (!flagged[f] || !onSeam(f)) continue;
+        int to = -1;
+        for (int k = model->adjOffset[f]; k < model->adjOffset[f + 1] && to < 0; ++k) {
+          const int l = next[neighbour(f, k)];
+          if (l != next[f] && seamFreeIn(l, f)) to = l;
+        }
+        if (to < 0) {
+          if (!pending[f]) pending[f] = 1, farther.push_back(f);
+          continue;
+        }
+        next[f] = to;
+        flagged[f] = 0;
+        ++moved;
+        enqueueNeighbours(f);
+      }
+      queue.clear();
+      if (farther.empty()) break;
+      // One pass over the labels' entries for all of them (as the seam-free start does).
+      int remaining = static_cast<int>(farther.size());
+      for (int k = 0; k < numLabels() && remaining > 0; ++k) {
+        if (!searched(order[k])) continue;
+        const ModelLabel& L = model->labels[order[k]];
+        for (int i = 0; i < L.size && remaining > 0; ++i) {
+          const int f = L.faces[i];
+          if (pending[f] != 1 || !LabelingModel::entryAllowed(L.flags[i], mask[f]) ||
+              LabelingModel::entryNoSeam(L.flags[i], mask[f]))
+            continue;
+          next[f] = order[k];
+          pending[f] = 2;  // placed
+          --remaining;
+        }
+      }
+      for (const int f : farther) {
+        if (pending[f] != 2) continue;  // no seam-free label at all: stays (pending stays 1, never retried)
+        pending[f] = 0;
+        flagged[f] = 0;
+        ++moved;
+        enqueueNeighbours(f);
+      }
+    }
+    if (moved == 0) return 0;
+    labels = std::move(next);
+    finishLabeling();
+    return moved;
   }
 
   std::vector<int> violatingFaces() const {
@@ -1400,6 +1495,7 @@ Energy AlphaExpansionSolver::energy() const { return impl_->energy; }
 const ExpansionStats& AlphaExpansionSolver::stats() const { return impl_->stats; }
 const SegmentationProblem& AlphaExpansionSolver::problem() const { return impl_->problem; }
 std::vector<int> AlphaExpansionSolver::violatingFaces() const { return impl_->violatingFaces(); }
+int64_t AlphaExpansionSolver::moveOffForbiddenSeams() { return impl_->moveOffForbiddenSeams(); }
 
 Energy evaluateEnergy(const SegmentationProblem& problem, const std::vector<int>& labels) {
   const auto model = LabelingModel::fromSegmentation(problem, false);

@@ -164,6 +164,15 @@ class AlphaExpansionSolver {
   void initializeRandom(uint64_t seed, StartLabeling start = StartLabeling::kSeamFreeFirst);
   /// Starts from the given labeling (labels must contain their faces) and a label order from `seed`.
   void setLabeling(const std::vector<int>& labels, uint64_t seed);
+  /// Moves every face that lies on a seam although its label forbids it there
+  /// (Eq. 7: flipped or occluded in that set, or painted no-seam) to a label
+  /// under which it may: a neighbour's if possible, else the first in the
+  /// label order; repeated for the neighbours this puts on a seam. A start
+  /// that has such hard terms (a labeling edited from outside, e.g. after the
+  /// repair of core/set_repair) is often a local minimum that expansions never
+  /// leave; after this only faces without any seam-free label (and C3's terms)
+  /// can keep one. Returns the number of faces moved; the energy may rise.
+  int64_t moveOffForbiddenSeams();
   /// One expansion on the next label of the current order.
   ExpansionStep step();
   /// Runs steps until converged or maxCycles, or until `maxExpansions`

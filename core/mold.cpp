@@ -158,9 +158,14 @@ bool boxesOverlap(const std::array<Vec3, 2>& a, const std::array<Vec3, 2>& b) {
 
 // `block` minus the sweeps of the pieces `earlier`, its short cut edges
 // collapsed. On a failed difference, `problem` says which and the block keeps
-// what was cut so far.
+// what was cut so far. With `checkEachCut`, a cut whose result (rounded to
+// float, as it is written) is not a valid solid is left out and said so, and
+// the carving goes on with the next sweep: the last resort when every margin
+// gave an invalid piece, so that no emitted solid fails its check. A cut that
+// leaves nothing is kept: the piece lies wholly in that path (an inside
+// corner), which must be reported as such, not hidden by an uncut block.
 TriMesh carve(TriMesh block, const std::vector<int>& earlier, const std::vector<Sweep>& sweeps, double diagonal,
-              const Progress& progress, std::string* problem) {
+              const Progress& progress, std::string* problem, bool checkEachCut = false) {
   constexpr double kShortEdge = 1e-6;  // fraction of the diagonal: shorter cut edges are artefacts
   for (const int i : earlier) {
     progress.checkCancel();
@@ -178,11 +183,19 @@ TriMesh carve(TriMesh block, const std::vector<int>& earlier, const std::vector<
     // The difference's exact vertices rounded to double can coincide: the
     // next corefinement would get zero-length edges, on which CGAL 5.5
     // crashes (fertility with --clearance). Collapse them after every cut.
-    block = collapseShortEdges(*rest, kShortEdge * diagonal);
-    if (firstDegenerateFace(block) >= 0) {
+    TriMesh cut = collapseShortEdges(*rest, kShortEdge * diagonal);
+    if (checkEachCut && !cut.F.empty()) {  // a block cut away whole (an inside corner) stays cut away
+      const SolidReport check = checkSolid(roundedToFloat(cut));
+      if (!check.ok()) {
+        *problem = "not carved clear of piece " + std::to_string(i) + ": the cut would leave an invalid solid (" +
+                   check.problem + ")";
+        continue;
+      }
+    } else if (firstDegenerateFace(cut) >= 0) {
       *problem = "not carved clear of piece " + std::to_string(i) + ": the cut leaves zero-area faces";
       break;
     }
+    block = std::move(cut);
   }
   return block;
 }
@@ -546,6 +559,22 @@ MoldResult moldParts(const std::vector<TriMesh>& parts, const std::vector<Vec3>&
       }
       piece.carveProblem = problem;
       if (piece.solidCheck.ok() || !blockProblem.empty() || earlier.empty()) break;
+    }
+    if (!piece.solidCheck.ok() && blockProblem.empty() && !earlier.empty()) {
+      // Every margin left an invalid solid (skull at the defaults: a piece
+      // self-intersecting after all three). Carve once more at the largest
+      // margin, leaving out each cut that breaks the solid: the piece is then
+      // not clear of those pieces' paths, which the removability test and
+      // the carve problem report, instead of a solid no slicer can use.
+      std::string problem;
+      const TriMesh solid =
+          roundedToFloat(carve(blocks[j], earlier, sweeps.back(), diagonal, progress, &problem, /*checkEachCut=*/true));
+      const SolidReport check = checkSolid(solid);
+      if (check.ok()) {
+        piece.solid = solid;
+        piece.solidCheck = check;
+        piece.carveProblem = problem;
+      }
     }
     piece.cavityCoverage = cavityCoverage(parts[j], piece.solid, kCoverageTolerance * diagonal);
     progress.report("mold: pieces", 0.1 + 0.9 * (rank + 1) / count);

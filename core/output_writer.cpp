@@ -134,6 +134,7 @@ json totalsJson(const PreparedMesh& mesh, const PipelineResult& r, double hausdo
           {"faces_remeshed", d.remeshedFaces},
           {"repair_rounds", r.repairRounds},
           {"repaired_set_entries", r.repairedEntries},
+          {"repair_moved_faces", r.repairMovedFaces},
           {"removable_rounds", r.removableRounds},
           {"mean_displacement", diag > 0 ? meanDisp / diag : 0.0},
           {"max_displacement", diag > 0 ? maxDisp / diag : 0.0},

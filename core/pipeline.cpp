@@ -379,6 +379,7 @@ bool resegment(const PreparedMesh& mesh, const UserConstraints& constraints, con
                std::vector<CandidateSet> sets, int round, const char* stage, const Progress& progress,
                PipelineResult& r) {
   SegmentResult next;
+  int64_t moved = 0;
   {
     const StageTimer timer(&r.times, stage);
     const SegmentationProblem problem = makeProblem(mesh, sets, constraints, options);
@@ -386,13 +387,14 @@ bool resegment(const PreparedMesh& mesh, const UserConstraints& constraints, con
     const auto model = AlphaExpansionSolver::prepare(problem, progress);
     AlphaExpansionSolver solver(model);
     solver.setLabeling(relabelRemoved(mesh.topology, sets, r.segmentation.labels), options.seed + round);
-    // Worth continuing only while cheaper than the fresh search below: when
-    // the relabelled faces leave many hard terms the continued search may
-    // never clear them (skull, 600 directions: 424-1,747 at the start, 8-29
-    // left after 2,000-3,600 expansions, and label removal among hard terms
-    // costs as much again: 65-110 s per round; the fresh search takes ~500
-    // expansions, 30 s). Small repairs finish well inside the budget (spot:
-    // 84-475 expansions, and label removal clears a last hard term there).
+    // The relabelled faces put flagged neighbours on seams (skull, 600
+    // directions: 424-1,747 hard terms), a start the continued search could
+    // not leave (8-29 left after 2,000-3,600 expansions, then a fresh search
+    // each round). Moving those faces to seam-free labels first clears them.
+    moved = solver.moveOffForbiddenSeams();
+    // Worth continuing only while cheaper than the fresh search below, for
+    // the hard terms moving cannot clear (C3). Small repairs finish well
+    // inside the budget (spot: 84-475 expansions).
     const int64_t budget = std::max<int64_t>(1024, 2 * r.segmentation.stats.expansionsRun);
     solver.run(progress, budget);
     const bool stuck = solver.energy().hard > 0 && solver.stats().expansionsRun >= budget;
@@ -409,6 +411,7 @@ bool resegment(const PreparedMesh& mesh, const UserConstraints& constraints, con
   if (next.energy.hard > 0) return false;  // keep the emitted-able result we have
   r.sets = std::move(sets);
   r.segmentation = std::move(next);
+  r.repairMovedFaces += moved;
   r.deformed = deformAndRemesh(mesh, r.sets, r.segmentation.labels, constraints, options, progress, &r.times);
   return true;
 }

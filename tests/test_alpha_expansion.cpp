@@ -234,6 +234,51 @@ TEST(AlphaExpansion, SeamFreeStartHasNoHardTerm) {
   EXPECT_GT(firstInOrderHard, 0) << "some order puts set 0 first, and its flagged faces on the seam";
 }
 
+TEST(AlphaExpansion, MovingOffForbiddenSeamsLeavesOnlyFacesWithoutASeamFreeLabel) {
+  // A labeling edited from outside (the repair of core/set_repair relabels
+  // faces whose entries it took) can put flagged faces on seams. Random
+  // labelings over random sets: afterwards every face on a seam may lie there
+  // under its label unless no set holds it unflagged, and the energy is
+  // exact. A labeling without such faces is left as it is.
+  int movedSomewhere = 0;
+  for (int seed = 1; seed <= 6; ++seed) {
+    const Scene s = randomScene(seed, 10);
+    const int nf = s.mesh.numFaces();
+    std::vector<std::vector<std::pair<int, uint8_t>>> entries(nf);
+    for (int l = 0; l < static_cast<int>(s.sets.size()); ++l)
+      for (size_t i = 0; i < s.sets[l].faces.size(); ++i) entries[s.sets[l].faces[i]].emplace_back(l, s.sets[l].flags[i]);
+    std::mt19937 rng(seed);
+    std::vector<int> labels(nf);
+    for (int f = 0; f < nf; ++f) labels[f] = entries[f][rng() % entries[f].size()].first;
+    const auto flagIn = [&](int l, int f) {
+      for (const auto& [label, flag] : entries[f])
+        if (label == l) return flag;
+      ADD_FAILURE() << "face " << f << " is not in its label " << l;
+      return uint8_t(0);
+    };
+    const auto hopeless = [&](int f) {
+      return std::all_of(entries[f].begin(), entries[f].end(), [](const auto& e) { return e.second != 0; });
+    };
+    AlphaExpansionSolver solver(s.problem(1000.0, false));
+    solver.setLabeling(labels, seed);
+    ASSERT_GT(solver.energy().hard, 0) << "a random labeling puts flagged faces on seams";
+    const int64_t moved = solver.moveOffForbiddenSeams();
+    movedSomewhere += moved > 0;
+    const std::vector<int>& after = solver.labels();
+    expectSameEnergy(solver.energy(), evaluateEnergy(s.problem(1000.0, false), after));
+    int changed = 0;
+    for (int f = 0; f < nf; ++f) changed += after[f] != labels[f];
+    EXPECT_EQ(changed, moved);
+    for (const int e : seamEdgeIds(s, after))
+      for (const int f : s.topo.edgeFaces[e])
+        if (flagIn(after[f], f) != 0) EXPECT_TRUE(hopeless(f)) << "seed " << seed << ": face " << f << " could move";
+    // Nothing left to move: a second call changes nothing.
+    EXPECT_EQ(solver.moveOffForbiddenSeams(), 0);
+    EXPECT_EQ(solver.labels(), after);
+  }
+  EXPECT_GT(movedSomewhere, 0);
+}
+
 TEST(AlphaExpansion, NoSeamConstraintMovesTheSeam) {
   // Overlapping caps: the seam may run anywhere in the band |z| < 0.3; the
   // shortest circles there are its rims.

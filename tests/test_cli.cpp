@@ -282,7 +282,7 @@ TEST(Cli, RequireRemovableFindsAMoldThatComesApart) {
   const std::string dir = test::scratchDir("cli_removable");
   std::string output;
   const int rc = test::runCommand(exe() + " segment '" + *mesh + "' -o '" + dir +
-                                      "/out' --directions 200 --restarts 2 --require-removable",
+                                      "/out' --directions 100 --restarts 2 --require-removable",
                                   &output);
   ASSERT_EQ(rc, 0) << output;
   std::ifstream in(dir + "/out/result.json");
