@@ -1089,8 +1089,11 @@ struct AlphaExpansionSolver::Impl {
       const ExpansionStep s = step();
       if (s.converged || (s.cycleDone && ++cycles >= options.maxCycles) || stats.expansionsRun >= stop) break;
       if (report && ++sinceReport >= 64) {
+        // How many passes a search needs is unknown until one changes nothing
+        // (usually a handful of the maxCycles allowed), so the fraction is that
+        // of the current pass, and the pass is named.
         sinceReport = 0;
-        progress.report("segmentation", std::min(1.0, (cycles + double(pos) / nl) / std::max(1, options.maxCycles)));
+        progress.report("segmentation, pass " + std::to_string(cycles + 1), double(pos) / nl);
       }
     }
   }
