@@ -1530,11 +1530,6 @@ std::vector<SegmentResult> segmentRestarts(const std::shared_ptr<const AlphaExpa
           AlphaExpansionSolver solver(model, options.expansion);
           const StartLabeling start = r % 2 == 0 ? StartLabeling::kSeamFreeFirst : StartLabeling::kFirstInOrder;
           solver.initializeRandom(splitmix64(options.seed + splitmix64(static_cast<uint64_t>(r) + 1)), start);
-          // The first-in-order start puts flagged faces on seams, a start the
-          // search often could not leave (its restarts lost by a hard term);
-          // moved off first, they keep their larger regions and compete
-          // (200 directions: lower energy on bimba, horse, fertility, nefertiti).
-          if (start == StartLabeling::kFirstInOrder) solver.moveOffForbiddenSeams();
           solver.run(runProgress);
           results[r] = {solver.labels(), solver.energy(), r, solver.stats()};
         });

@@ -279,35 +279,6 @@ TEST(AlphaExpansion, MovingOffForbiddenSeamsLeavesOnlyFacesWithoutASeamFreeLabel
   EXPECT_GT(movedSomewhere, 0);
 }
 
-TEST(AlphaExpansion, EveryRestartEndsWithoutHardTermsWhereASeamFreeCoverExists) {
-  // Restarts 1, 3, ... start from the first label in order, flagged or not
-  // (larger initial regions); their flagged faces on seams are moved off
-  // before the search, so they compete with the seam-free restarts instead
-  // of ending stuck. Random problems whose every face has an unflagged entry.
-  for (int seed = 1; seed <= 8; ++seed) {
-    Scene s = randomScene(seed, 10);
-    std::mt19937 rng(seed);
-    for (CandidateSet& set : s.sets)  // many flags: the first-in-order start has many hard terms
-      for (uint8_t& fl : set.flags) fl = rng() % 3 == 0 ? kFlipped : 0;
-    // Unflag a face's first entry where all of them are flagged.
-    std::vector<char> seamFree(s.mesh.numFaces(), 0);
-    for (const CandidateSet& set : s.sets)
-      for (size_t i = 0; i < set.faces.size(); ++i) seamFree[set.faces[i]] |= set.flags[i] == 0;
-    for (CandidateSet& set : s.sets)
-      for (size_t i = 0; i < set.faces.size(); ++i)
-        if (!seamFree[set.faces[i]]) set.flags[i] = 0, seamFree[set.faces[i]] = 1;
-    const auto model = AlphaExpansionSolver::prepare(s.problem(1000.0, false));
-    SegmentOptions o;
-    o.restarts = 4;
-    o.seed = seed;
-    o.threads = 1;
-    for (const SegmentResult& r : segmentRestarts(model, o)) {
-      EXPECT_EQ(r.energy.hard, 0) << "seed " << seed << ", restart " << r.bestRestart;
-      expectSameEnergy(r.energy, evaluateEnergy(s.problem(1000.0, false), r.labels));
-    }
-  }
-}
-
 TEST(AlphaExpansion, NoSeamConstraintMovesTheSeam) {
   // Overlapping caps: the seam may run anywhere in the band |z| < 0.3; the
   // shortest circles there are its rims.
