@@ -355,24 +355,34 @@ struct AlphaExpansionSolver::Impl {
     // label has no flipped/occluded hard term at all, and since expansions
     // never raise the energy none can appear later. A dominated label is
     // never needed: its dominator allows the same faces, seam-free where it is.
-    for (const bool seamFreeOnly : {preferSeamFree, false}) {
-      for (int k = 0; k < numLabels() && remaining > 0; ++k) {
-        if (!searched(order[k])) continue;
-        const ModelLabel& L = model->labels[order[k]];
-        for (int i = 0; i < L.size && remaining > 0; ++i) {
-          const int f = L.faces[i];
-          if (!pending[f] || !LabelingModel::entryAllowed(L.flags[i], masks[f])) continue;
-          if (seamFreeOnly && LabelingModel::entryNoSeam(L.flags[i], masks[f])) continue;
-          out[f] = order[k];
-          pending[f] = 0;
-          --remaining;
-        }
-      }
-    }
+    for (const bool seamFreeOnly : {preferSeamFree, false})
+      remaining = assignInOrder(out, pending, remaining, masks, seamFreeOnly);
     if (remaining == 0) return;
     const int f = static_cast<int>(std::find(pending.begin(), pending.end(), 1) - pending.begin());
     throw InputError("face " + std::to_string(f) + ": no candidate set allows it" +
                      ((masks[f] & kMaskNoDeform) ? " under its no-deform constraint" : ""));
+  }
+
+  /// One pass over the labels in `order`: every face with pending[f] takes the
+  /// first that contains it and is allowed for it under `masks` (with
+  /// `seamFreeOnly`, only entries under which it may lie on a seam), and its
+  /// pending flag is cleared. `remaining` counts the pending faces that can
+  /// still be placed (the pass stops when it reaches 0); returns what is left of it.
+  int assignInOrder(std::vector<int>& out, std::vector<char>& pending, int remaining,
+                    const std::vector<uint8_t>& masks, bool seamFreeOnly) const {
+    for (int k = 0; k < numLabels() && remaining > 0; ++k) {
+      if (!searched(order[k])) continue;
+      const ModelLabel& L = model->labels[order[k]];
+      for (int i = 0; i < L.size && remaining > 0; ++i) {
+        const int f = L.faces[i];
+        if (!pending[f] || !LabelingModel::entryAllowed(L.flags[i], masks[f])) continue;
+        if (seamFreeOnly && LabelingModel::entryNoSeam(L.flags[i], masks[f])) continue;
+        out[f] = order[k];
+        pending[f] = 0;
+        --remaining;
+      }
+    }
+    return remaining;
   }
 
   /// Moves faces whose label is not allowed under `masks` to an allowed label
@@ -1371,24 +1381,10 @@ struct AlphaExpansionSolver::Impl {
       }
       queue.clear();
       if (farther.empty()) break;
-      // One pass over the labels' entries for all of them (as the seam-free start does).
-      int remaining = static_cast<int>(farther.size());
-      for (int k = 0; k < numLabels() && remaining > 0; ++k) {
-        if (!searched(order[k])) continue;
-        const ModelLabel& L = model->labels[order[k]];
-        for (int i = 0; i < L.size && remaining > 0; ++i) {
-          const int f = L.faces[i];
-          if (pending[f] != 1 || !LabelingModel::entryAllowed(L.flags[i], mask[f]) ||
-              LabelingModel::entryNoSeam(L.flags[i], mask[f]))
-            continue;
-          next[f] = order[k];
-          pending[f] = 2;  // placed
-          --remaining;
-        }
-      }
+      // One pass over the labels' entries for all of them, as the seam-free start makes.
+      assignInOrder(next, pending, static_cast<int>(farther.size()), mask, /*seamFreeOnly=*/true);
       for (const int f : farther) {
-        if (pending[f] != 2) continue;  // no seam-free label at all: stays (pending stays 1, never retried)
-        pending[f] = 0;
+        if (pending[f]) continue;  // no seam-free label at all: it stays (and stays pending, never retried)
         flagged[f] = 0;
         ++moved;
         enqueueNeighbours(f);
