@@ -1290,24 +1290,106 @@ struct AlphaExpansionSolver::Impl {
     return candidates;
   }
 
+  /// A second solver on the same model and labeling, for the trials removeLabels runs beside its own.
+  std::unique_ptr<Impl> trialPartner() const {
+    auto partner = std::make_unique<Impl>(model, options);
+    partner->problem = problem;
+    partner->mask = mask;
+    partner->updateScale();
+    partner->order = order;
+    partner->labels = labels;
+    partner->finishLabeling();
+    return partner;
+  }
+
+  /// Takes the labeling of `o`, a solver on the same model, mask and label
+  /// order, with everything an expansion's skip tests and graph read (stamps,
+  /// block sums, the order of `used`), so that both make the same moves from here.
+  void takeStateOf(const Impl& o) {
+    restoreLabeling(o.labels);
+    energy = o.energy;
+    used = o.used;
+    usedPos = o.usedPos;
+    blockHard = o.blockHard;
+    blockSeam = o.blockSeam;
+    blockStamp = o.blockStamp;
+    lastTried = o.lastTried;
+    dropStamp = o.dropStamp;
+    stepIndex = o.stepIndex;
+  }
+
+  /// Adds what a partner's trial counted (`after` - `before`) to this solver's stats.
+  void addTrialStats(const ExpansionStats& before, const ExpansionStats& after) {
+    stats.expansionsRun += after.expansionsRun - before.expansionsRun;
+    stats.expansionsSkipped += after.expansionsSkipped - before.expansionsSkipped;
+    stats.graphNodes += after.graphNodes - before.graphNodes;
+    stats.graphEdges += after.graphEdges - before.graphEdges;
+    stats.skippedUnchanged += after.skippedUnchanged - before.skippedUnchanged;
+    stats.skippedBound += after.skippedBound - before.skippedBound;
+    stats.skippedDominated += after.skippedDominated - before.skippedDominated;
+    stats.improvements += after.improvements - before.improvements;
+    stats.labelRemovalsTried += after.labelRemovalsTried - before.labelRemovalsTried;
+    stats.labelRemovals += after.labelRemovals - before.labelRemovals;
+  }
+
   /// Label-removal moves over the labels in use, smallest first, until a pass
   /// removes none. An expansion lowers a label's cost only when all of its
   /// faces switch to one alpha; a label whose faces would go to several
   /// neighbours survives every expansion. This move tests exactly that.
+  ///
+  /// Nearly every trial fails (skull 100k: 7 of 138) and a failed trial
+  /// leaves the labeling as it found it, so with a second core the next
+  /// trial runs at the same time on a partner solver holding the same
+  /// labeling. Its result is used only where running the trials in turn
+  /// would have reached it: when the first fails and the budget still
+  /// allows the second. When the first succeeds the second is run again on
+  /// the new labeling. So the trials taken, and the result, are those of one
+  /// trial at a time (a test compares with an arena of one thread).
   int removeLabels(const Progress& progress, int64_t maxExpansions) {
     if (!initialized) initialize(1, StartLabeling::kSeamFreeFirst);
     const int64_t before = stats.labelRemovals;
     const int64_t stop = maxExpansions < 0 ? std::numeric_limits<int64_t>::max() : stats.expansionsRun + maxExpansions;
+    const auto eligible = [&](int beta) { return count[beta] > 0 && used.size() > 1 && stats.expansionsRun < stop; };
+    const bool paired = tbb::this_task_arena::max_concurrency() >= 2;
+    std::unique_ptr<Impl> partner;  // made on first use
     bool any = false;
     for (int pass = 0; pass < 4; ++pass) {
       bool removed = false;
       const std::vector<int> candidates = labelsBySize();
-      for (size_t i = 0; i < candidates.size(); ++i) {
+      for (size_t i = 0; i < candidates.size();) {
         // Trials can take seconds each on large meshes: say how far the pass is.
         progress.report("label removal", double(i) / double(candidates.size()));
-        const int beta = candidates[i];
-        if (count[beta] > 0 && used.size() > 1 && stats.expansionsRun < stop)
-          removed = tryRemoveLabel(beta, progress) || removed;
+        const int a = candidates[i];
+        if (!eligible(a)) {
+          ++i;
+          continue;
+        }
+        size_t j = i + 1;  // the next trial if a's fails (the labels in between are empty then too)
+        while (j < candidates.size() && count[candidates[j]] == 0) ++j;
+        if (!paired || j == candidates.size()) {
+          removed = tryRemoveLabel(a, progress) || removed;
+          ++i;
+          continue;
+        }
+        if (!partner) partner = trialPartner();
+        partner->takeStateOf(*this);
+        const int b = candidates[j];
+        const ExpansionStats partnerBefore = partner->stats;
+        bool removedA = false, removedB = false;
+        tbb::parallel_invoke([&] { removedA = tryRemoveLabel(a, progress); },
+                             [&] { removedB = partner->tryRemoveLabel(b, progress); });
+        if (removedA) {  // b's trial ran on the old labeling: it is tried again next
+          removed = true;
+          ++i;
+          continue;
+        }
+        i = j + 1;
+        if (!eligible(b)) continue;  // a's trial used up the budget: b would not have run
+        addTrialStats(partnerBefore, partner->stats);
+        if (removedB) {
+          takeStateOf(*partner);
+          removed = true;
+        }
       }
       any = any || removed;
       if (!removed) break;

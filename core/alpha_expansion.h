@@ -188,6 +188,8 @@ class AlphaExpansionSolver {
   /// neighbours survives every expansion; this move tests exactly that.
   /// Stops starting trials once `maxExpansions` expansions have run in them
   /// (< 0: no limit). Returns the labels removed. Never raises the energy.
+  /// With a second core the next trial runs beside the current one on a
+  /// second solver; the result is that of one trial at a time.
   int removeLabels(const Progress& progress = {}, int64_t maxExpansions = -1);
   /// The labels in use, smallest (fewest faces) first: the order in which
   /// removeLabels tries them.

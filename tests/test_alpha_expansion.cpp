@@ -579,6 +579,49 @@ TEST(AlphaExpansion, ALabelRemovalTrialLowersTheEnergyOrChangesNothing) {
   std::printf("label removals: %d, cancelled trials: %d\n", removals, cancelled);
 }
 
+// removeLabels runs the next trial on a partner solver beside the current
+// one and uses it only where trials in turn would have reached it (the
+// current one failed, the budget allows the next): the same removals, moves
+// and counts as in an arena of one thread, with and without a budget that
+// stops the trials part way.
+TEST(AlphaExpansion, RemovalTrialsRunInPairsGiveTheResultOfOneAtATime) {
+  int removals = 0, budgetStops = 0;
+  for (int seed = 0; seed < 6; ++seed) {
+    Scene s = randomScene(seed + 70);
+    for (CandidateSet& set : s.sets) std::fill(set.flags.begin(), set.flags.end(), 0);  // seams anywhere
+    SegmentationProblem p = s.problem(0.02, seed % 2 == 0);
+    if (seed >= 4) p.constraints = randomConstraints(s, seed);
+    for (const int64_t budget : {-1, 2, 5, 9, 14}) {
+      AlphaExpansionSolver paired(p), alone(p);
+      for (AlphaExpansionSolver* solver : {&paired, &alone}) {
+        solver->initializeRandom(seed);
+        solver->run();
+        solver->setLambda(20.0);
+      }
+      const int64_t runBefore = paired.stats().expansionsRun;
+      tbb::task_arena two(2), one(1);
+      int removedPaired = 0, removedAlone = 0;
+      two.execute([&] { removedPaired = paired.removeLabels({}, budget); });
+      one.execute([&] { removedAlone = alone.removeLabels({}, budget); });
+      const std::string what = "seed " + std::to_string(seed) + ", budget " + std::to_string(budget);
+      EXPECT_EQ(removedPaired, removedAlone) << what;
+      EXPECT_EQ(paired.labels(), alone.labels()) << what;
+      EXPECT_EQ(paired.energy().hard, alone.energy().hard) << what;
+      EXPECT_EQ(paired.energy().finite(), alone.energy().finite()) << what;
+      EXPECT_EQ(paired.stats().labelRemovalsTried, alone.stats().labelRemovalsTried) << what;
+      EXPECT_EQ(paired.stats().expansionsRun, alone.stats().expansionsRun) << what;
+      EXPECT_EQ(paired.stats().improvements, alone.stats().improvements) << what;
+      EXPECT_EQ(paired.stats().graphNodes, alone.stats().graphNodes) << what;
+      expectSameEnergy(paired.energy(), evaluateEnergy(paired.problem(), paired.labels()));
+      removals += removedPaired;
+      budgetStops += budget >= 0 && paired.stats().expansionsRun - runBefore >= budget;
+    }
+  }
+  EXPECT_GT(removals, 0) << "raising lambda 1000-fold should let some label go";
+  EXPECT_GT(budgetStops, 0) << "no run reached its budget";
+  std::printf("label removals: %d, runs stopped by the budget: %d\n", removals, budgetStops);
+}
+
 /// Faces within `rings` rings of the faces of interior edge e.
 std::vector<int> patchAround(const Scene& s, int e, int rings) {
   std::vector<int> faces = {s.topo.edgeFaces[e][0], s.topo.edgeFaces[e][1]};
