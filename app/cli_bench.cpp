@@ -141,7 +141,8 @@ int runBenchMrf(const BenchArgs& args) {
     }));
     rows.back().work = std::to_string(seg.stats.labelsDominated) + " labels dominated, " +
                        std::to_string(seg.stats.expansionsRun) + " expansions run, " +
-                       std::to_string(seg.stats.expansionsSkipped) + " skipped, " + std::to_string(seg.stats.cycles) +
+                       std::to_string(seg.stats.expansionsSkipped) + " skipped (" +
+                       std::to_string(seg.stats.skippedPinBound) + " by the pin bound), " + std::to_string(seg.stats.cycles) +
                        " cycles, E = " + std::to_string(seg.energy.finite()) + " (hard " + std::to_string(seg.energy.hard) + ")";
     printTable(rows);
     return seg.energy.hard == 0 ? kExitOk : kExitFailure;
@@ -262,7 +263,8 @@ int runBench(const BenchArgs& args) {
       Row& row = rows.back();
       row.work = std::to_string(oursStats.labelsDominated) + " labels dominated, " +
                  std::to_string(oursStats.expansionsRun) + " expansions run, " +
-                 std::to_string(oursStats.expansionsSkipped) + " skipped, " + std::to_string(oursStats.cycles) +
+                 std::to_string(oursStats.expansionsSkipped) + " skipped (" +
+                 std::to_string(oursStats.skippedPinBound) + " by the pin bound), " + std::to_string(oursStats.cycles) +
                  " cycles, E = " + std::to_string(oursEnergy.finite()) + " (hard " + std::to_string(oursEnergy.hard) + ")";
       if (oursEnergy.hard != 0) disagreements.push_back("alpha-expansion left hard terms");
       if (args.referenceAlpha) {

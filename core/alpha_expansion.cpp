@@ -167,6 +167,8 @@ struct AlphaExpansionSolver::Impl {
     std::vector<uint8_t> nodeNoSeam;
     std::vector<char> x, mustKeep;
     std::vector<int> pinStack;
+    std::vector<int> seen, candidateLabels, candidateVars;  // pinnedSomewhere's search
+    int epoch = 0;
     std::vector<double> u0, u1;
     double K = 1.0;  // "infinity" inside this cut: above any change of its finite part
     int n = 0;       // variables of the evaluated expansion
@@ -175,6 +177,7 @@ struct AlphaExpansionSolver::Impl {
     double ds = 0.0, dl = 0.0;          // of the seam cost and of the label costs,
     int changed = 0;                    // and the faces it switches
     int64_t runs = 0, nodes = 0, edges = 0;  // for stats, counted when the result is used
+    int64_t pinBound = 0;                    // likewise: skipped by cannotPayAfterPinning
 
     void allocate(int numLabels, int numFaces, int maxLabelSize) {
       varCount.assign(numLabels, 0);
@@ -186,6 +189,7 @@ struct AlphaExpansionSolver::Impl {
       nodeNoSeam.resize(maxLabelSize);
       x.resize(maxLabelSize);
       mustKeep.assign(maxLabelSize, 0);
+      seen.assign(maxLabelSize, 0);
     }
   };
   Work work;
@@ -666,6 +670,84 @@ struct AlphaExpansionSolver::Impl {
     return fixable > 0 ? HUGE_VAL : seam + labelGain - alphaCost;
   }
 
+  /// The gain bound after the graph reduction, without running it, for a
+  /// move with no hard term near: true if it is <= 0. Most moves evaluated
+  /// are those of an unused alpha (skull's MRF: 3,051 of 4,200), which can
+  /// pay its cost only by emptying labels; variableGain found some label all
+  /// of whose faces are variables, and pinKeepers would then pin, over all
+  /// ~47k variables, a face of each such label nearly every time. Here a
+  /// search backwards from each such label's faces stops at the first face
+  /// pinKeepers would pin from. Exact: where it says so, fineGain after the
+  /// reduction would have found no gain either (the seam term is at most
+  /// near.seam, and only labels none of whose faces is pinned can vanish).
+  bool cannotPayAfterPinning(Work& w, int alpha, const NearCost& near) {
+    const double base = near.seam - (count[alpha] == 0 ? cost(alpha) : 0.0);
+    if (base > eps) return false;
+    w.candidateLabels.clear();
+    for (const int b : w.touched)
+      if (w.varCount[b] == count[b]) w.candidateLabels.push_back(b);
+    std::sort(w.candidateLabels.begin(), w.candidateLabels.end(),
+              [&](int a, int b) { return cost(a) != cost(b) ? cost(a) > cost(b) : a < b; });
+    double vanishing = 0.0, rest = 0.0;  // the costs of the labels found free of pins, and of those not searched yet
+    for (const int b : w.candidateLabels) rest += cost(b);
+    for (const int b : w.candidateLabels) {
+      if (base + vanishing + rest <= eps) return true;  // not even with every label left vanishing
+      rest -= cost(b);
+      w.candidateVars.clear();
+      for (int i = 0; i < w.n; ++i)
+        if (labels[w.nodeFace[i]] == b) w.candidateVars.push_back(i);
+      if (pinnedSomewhere(w, alpha, w.candidateVars)) continue;
+      vanishing += cost(b);
+      if (base + vanishing > eps) return false;
+    }
+    return true;
+  }
+
+  /// Would pinKeepers pin one of the variables `from`? A variable g is pinned
+  /// when switching it to alpha makes a hard term with a neighbour h that
+  /// keeps its label: h a constant (fineGain's mustKeep), or h a pinned
+  /// variable (pinKeepers' rule; with no hard term near, h and g keeping
+  /// both is never hard). So the search follows, from `from`, the neighbours
+  /// h for which that term is hard, and succeeds at the first constant.
+  bool pinnedSomewhere(Work& w, int alpha, const std::vector<int>& from) {
+    if (++w.epoch == 0) std::fill(w.seen.begin(), w.seen.end(), 0), w.epoch = 1;
+    std::vector<int>& stack = w.pinStack;
+    stack.clear();
+    for (const int i : from) {
+      w.seen[i] = w.epoch;
+      stack.push_back(i);
+    }
+    while (!stack.empty()) {
+      const int i = stack.back(), g = w.nodeFace[i];
+      stack.pop_back();
+      for (int k = model->adjOffset[g]; k < model->adjOffset[g + 1]; ++k) {
+        const int h = model->adjFace[k], j = w.nodeOf[h];
+        if (j >= 0 && w.seen[j] == w.epoch) continue;
+        if (slotCost(k, g, alpha, w.nodeNoSeam[i], labels[h], noSeam[h]) != kHard) continue;
+        if (j < 0) return true;
+        w.seen[j] = w.epoch;
+        stack.push_back(j);
+      }
+    }
+    return false;
+  }
+
+  /// fineGain's mustKeep marks alone (a variable whose switch would make a
+  /// hard term with a constant neighbour), for a move with no hard term near
+  /// L_alpha: every term it touches is finite before the move.
+  void markKeepers(Work& w, int alpha, int n) const {
+    for (int i = 0; i < n; ++i) {
+      const int f = w.nodeFace[i];
+      for (int k = model->adjOffset[f]; k < model->adjOffset[f + 1]; ++k) {
+        const int g = model->adjFace[k];
+        if (w.nodeOf[g] < 0 && slotCost(k, f, alpha, w.nodeNoSeam[i], labels[g], noSeam[g]) == kHard) {
+          w.mustKeep[i] = 1;
+          break;
+        }
+      }
+    }
+  }
+
   /// Exact graph reduction when no hard term near the variables can be
   /// removed (fineGain found none fixable): then a move that adds a hard term
   /// cannot lower the energy, so an improving move keeps every face whose
@@ -902,10 +984,24 @@ struct AlphaExpansionSolver::Impl {
     w.changed = 0;
     if (w.n == 0 || (options.skipHopeless && variableGain(w, alpha, near, w.n) <= eps)) return;
     bool fixable = false;
-    double gain = fineGain(w, alpha, w.n, &fixable);
-    if (!fixable && options.reduceGraph) {
+    double gain = 0.0;
+    if (options.reduceGraph && near.hard == 0) {
+      // No hard term near L_alpha, so none is fixable and the reduction
+      // applies: fineGain runs once, on what is left (its sums over all the
+      // variables, a sixth of a run on skull's MRF, would be thrown away).
+      if (options.skipHopeless && cannotPayAfterPinning(w, alpha, near)) {
+        ++w.pinBound;
+        return;
+      }
+      markKeepers(w, alpha, w.n);
       w.n = pinKeepers(w, alpha, w.n);
       gain = w.n > 0 ? fineGain(w, alpha, w.n, &fixable) : 0.0;
+    } else {
+      gain = fineGain(w, alpha, w.n, &fixable);
+      if (!fixable && options.reduceGraph) {
+        w.n = pinKeepers(w, alpha, w.n);
+        gain = w.n > 0 ? fineGain(w, alpha, w.n, &fixable) : 0.0;
+      }
     }
     if (w.n == 0 || (gain <= eps && options.skipHopeless)) return;
     w.skipped = false;
@@ -919,7 +1015,8 @@ struct AlphaExpansionSolver::Impl {
     stats.expansionsRun += w.runs;
     stats.graphNodes += w.nodes;
     stats.graphEdges += w.edges;
-    w.runs = w.nodes = w.edges = 0;
+    stats.skippedPinBound += w.pinBound;
+    w.runs = w.nodes = w.edges = w.pinBound = 0;
     const bool apply = improving(w);
     if (apply) applyMove(w, alpha);
     releaseVariables(w, w.n);
@@ -929,7 +1026,7 @@ struct AlphaExpansionSolver::Impl {
   /// Forgets the expansions solved ahead (the labeling changed, or another label came first).
   void dropAhead() {
     for (const Ahead& a : ahead) {
-      a.w->runs = a.w->nodes = a.w->edges = 0;  // never used: not counted
+      a.w->runs = a.w->nodes = a.w->edges = a.w->pinBound = 0;  // never used: not counted
       releaseVariables(*a.w, a.w->n);
     }
     ahead.clear();

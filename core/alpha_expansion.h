@@ -105,6 +105,7 @@ struct ExpansionStats {
   int64_t graphNodes = 0, graphEdges = 0;  ///< summed over the expansions run (aux nodes/edges included)
   int64_t skippedUnchanged = 0;  ///< of expansionsSkipped: nothing near L_alpha changed since alpha last failed
   int64_t skippedBound = 0;      ///< of expansionsSkipped: the gain bound was <= 0
+  int64_t skippedPinBound = 0;   ///< of skippedBound: the bound after the graph reduction, found without it
   int64_t skippedDominated = 0;  ///< of expansionsSkipped: another label replaces alpha at no cost
   int64_t labelsDominated = 0;   ///< labels the search leaves out (see AlphaExpansionOptions::skipDominated)
   int64_t improvements = 0;      ///< expansions that were accepted

@@ -5,6 +5,7 @@
 
 #include "core/errors.h"
 #include "core/mesh_io.h"
+#include "core/mrf_io.h"
 #include "tests/support.h"
 
 // The reference is not part of parting_core; compile it into this test.
@@ -407,6 +408,67 @@ TEST(AlphaExpansion, SkippingNeverChangesTheResult) {
     expectSameEnergy(a.energy(), b.energy());
     EXPECT_GT(a.stats().expansionsSkipped, 0);
     EXPECT_LT(a.stats().expansionsRun, b.stats().expansionsRun);
+  }
+}
+
+TEST(AlphaExpansion, ThePinBoundSkipsOnlyMovesThatCannotImprove) {
+  // An unused alpha pays its cost only by emptying labels; with no hard term
+  // near, the solver decides whether the graph reduction would pin a face of
+  // every such label by searching from those labels' faces, and skips the
+  // move without reducing the graph. The same moves as with no skipping at
+  // all, on scenes where label costs are high and flags pin faces.
+  int64_t pinSkips = 0;
+  for (int seed = 1; seed <= 8; ++seed) {
+    Scene s = randomScene(seed + 90);
+    SegmentationProblem p = s.problem(seed % 4 == 0 ? 0.05 : 1000.0, seed % 2 == 0);
+    if (seed > 2) p.constraints = randomConstraints(s, seed);
+    AlphaExpansionOptions plain;
+    plain.skipHopeless = false;
+    AlphaExpansionSolver a(p), b(p, plain);
+    a.initializeRandom(seed);
+    b.initializeRandom(seed);
+    a.run();
+    b.run();
+    EXPECT_EQ(a.labels(), b.labels()) << "seed " << seed;
+    expectSameEnergy(a.energy(), b.energy());
+    EXPECT_LE(a.stats().skippedPinBound, a.stats().skippedBound);
+    pinSkips += a.stats().skippedPinBound;
+  }
+  EXPECT_GT(pinSkips, 0) << "no move was skipped by the bound after the reduction";
+  std::printf("moves skipped by the pin bound: %lld\n", static_cast<long long>(pinSkips));
+}
+
+TEST(AlphaExpansion, AnUnusedLabelPaysItsCostByEmptyingSeveralLabels) {
+  // A strip of six faces: labels b1 = {0,1,2} and b2 = {3,4,5} in use (cost
+  // 1 each), alpha = all six unused at 1.5. Neither label alone pays for
+  // alpha, both together do: the pin bound must add them up, not test each.
+  MrfProblem p;
+  p.lambda = 1000.0;
+  p.shell = false;
+  p.numFaces = 6;
+  const auto label = [](std::vector<int> faces) {
+    CandidateSet set;
+    set.flags.assign(faces.size(), 0);
+    set.faces = std::move(faces);
+    return set;
+  };
+  p.labels = {label({0, 1, 2}), label({3, 4, 5}), label({0, 1, 2, 3, 4, 5})};
+  p.weights = {1.0, 1.0, 1.5};
+  for (int f = 0; f + 1 < 6; ++f) {
+    SeamEdge e;
+    e.f = f;
+    e.g = f + 1;
+    e.length = 0.001;
+    p.edges.push_back(e);
+  }
+  for (const bool skip : {true, false}) {
+    AlphaExpansionOptions o;
+    o.skipHopeless = skip;
+    AlphaExpansionSolver solver(p, o);
+    solver.setLabeling({0, 0, 0, 1, 1, 1}, 1);
+    solver.run();
+    EXPECT_EQ(solver.labels(), std::vector<int>(6, 2)) << (skip ? "with" : "without") << " skipping";
+    EXPECT_NEAR(solver.energy().finite(), 1500.0, 1e-9);
   }
 }
 
