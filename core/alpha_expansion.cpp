@@ -167,7 +167,8 @@ struct AlphaExpansionSolver::Impl {
     std::vector<uint8_t> nodeNoSeam;
     std::vector<char> x, mustKeep;
     std::vector<int> pinStack;
-    std::vector<int> seen, candidateLabels, candidateVars;  // pinnedSomewhere's search
+    std::vector<int> seen, candidateLabels, candidateVars, candidateStart, candidateFill;  // cannotPayAfterPinning's search
+    std::vector<int> candidateRank;  // per label: its position in candidateLabels, -1 if none
     int epoch = 0;
     std::vector<double> u0, u1;
     double K = 1.0;  // "infinity" inside this cut: above any change of its finite part
@@ -190,6 +191,7 @@ struct AlphaExpansionSolver::Impl {
       x.resize(maxLabelSize);
       mustKeep.assign(maxLabelSize, 0);
       seen.assign(maxLabelSize, 0);
+      candidateRank.assign(numLabels, -1);
     }
   };
   Work work;
@@ -690,32 +692,45 @@ struct AlphaExpansionSolver::Impl {
               [&](int a, int b) { return cost(a) != cost(b) ? cost(a) > cost(b) : a < b; });
     double vanishing = 0.0, rest = 0.0;  // the costs of the labels found free of pins, and of those not searched yet
     for (const int b : w.candidateLabels) rest += cost(b);
-    for (const int b : w.candidateLabels) {
+    if (base + rest <= eps) return true;  // not even with every such label vanishing
+    // Each candidate's variables, grouped by candidate in one pass (all its faces are variables).
+    const int nc = static_cast<int>(w.candidateLabels.size());
+    w.candidateStart.assign(nc + 1, 0);
+    for (int c = 0; c < nc; ++c) {
+      w.candidateRank[w.candidateLabels[c]] = c;
+      w.candidateStart[c + 1] = w.candidateStart[c] + count[w.candidateLabels[c]];
+    }
+    w.candidateVars.resize(w.candidateStart[nc]);
+    w.candidateFill.assign(w.candidateStart.begin(), w.candidateStart.end() - 1);
+    for (int i = 0; i < w.n; ++i)
+      if (const int c = w.candidateRank[labels[w.nodeFace[i]]]; c >= 0) w.candidateVars[w.candidateFill[c]++] = i;
+    for (const int b : w.candidateLabels) w.candidateRank[b] = -1;
+    for (int c = 0; c < nc; ++c) {
+      const int b = w.candidateLabels[c];
       if (base + vanishing + rest <= eps) return true;  // not even with every label left vanishing
       rest -= cost(b);
-      w.candidateVars.clear();
-      for (int i = 0; i < w.n; ++i)
-        if (labels[w.nodeFace[i]] == b) w.candidateVars.push_back(i);
-      if (pinnedSomewhere(w, alpha, w.candidateVars)) continue;
+      if (pinnedSomewhere(w, alpha, w.candidateVars.data() + w.candidateStart[c],
+                          w.candidateVars.data() + w.candidateStart[c + 1]))
+        continue;
       vanishing += cost(b);
       if (base + vanishing > eps) return false;
     }
     return true;
   }
 
-  /// Would pinKeepers pin one of the variables `from`? A variable g is pinned
+  /// Would pinKeepers pin one of the variables [from, end)? A variable g is pinned
   /// when switching it to alpha makes a hard term with a neighbour h that
   /// keeps its label: h a constant (fineGain's mustKeep), or h a pinned
   /// variable (pinKeepers' rule; with no hard term near, h and g keeping
-  /// both is never hard). So the search follows, from `from`, the neighbours
+  /// both is never hard). So the search follows, from those, the neighbours
   /// h for which that term is hard, and succeeds at the first constant.
-  bool pinnedSomewhere(Work& w, int alpha, const std::vector<int>& from) {
+  bool pinnedSomewhere(Work& w, int alpha, const int* from, const int* end) {
     if (++w.epoch == 0) std::fill(w.seen.begin(), w.seen.end(), 0), w.epoch = 1;
     std::vector<int>& stack = w.pinStack;
     stack.clear();
-    for (const int i : from) {
-      w.seen[i] = w.epoch;
-      stack.push_back(i);
+    for (const int* i = from; i != end; ++i) {
+      w.seen[*i] = w.epoch;
+      stack.push_back(*i);
     }
     while (!stack.empty()) {
       const int i = stack.back(), g = w.nodeFace[i];
@@ -1423,8 +1438,10 @@ struct AlphaExpansionSolver::Impl {
     stats.graphEdges += after.graphEdges - before.graphEdges;
     stats.skippedUnchanged += after.skippedUnchanged - before.skippedUnchanged;
     stats.skippedBound += after.skippedBound - before.skippedBound;
+    stats.skippedPinBound += after.skippedPinBound - before.skippedPinBound;
     stats.skippedDominated += after.skippedDominated - before.skippedDominated;
     stats.improvements += after.improvements - before.improvements;
+    stats.localExpansions += after.localExpansions - before.localExpansions;
     stats.labelRemovalsTried += after.labelRemovalsTried - before.labelRemovalsTried;
     stats.labelRemovals += after.labelRemovals - before.labelRemovals;
   }
