@@ -1430,20 +1430,14 @@ struct AlphaExpansionSolver::Impl {
     stepIndex = o.stepIndex;
   }
 
-  /// Adds what a partner's trial counted (`after` - `before`) to this solver's stats.
+  /// Adds what a partner's trial counted (`after` - `before`) to this solver's
+  /// stats: every count a trial can change (not cycles, nor labelsDominated).
   void addTrialStats(const ExpansionStats& before, const ExpansionStats& after) {
-    stats.expansionsRun += after.expansionsRun - before.expansionsRun;
-    stats.expansionsSkipped += after.expansionsSkipped - before.expansionsSkipped;
-    stats.graphNodes += after.graphNodes - before.graphNodes;
-    stats.graphEdges += after.graphEdges - before.graphEdges;
-    stats.skippedUnchanged += after.skippedUnchanged - before.skippedUnchanged;
-    stats.skippedBound += after.skippedBound - before.skippedBound;
-    stats.skippedPinBound += after.skippedPinBound - before.skippedPinBound;
-    stats.skippedDominated += after.skippedDominated - before.skippedDominated;
-    stats.improvements += after.improvements - before.improvements;
-    stats.localExpansions += after.localExpansions - before.localExpansions;
-    stats.labelRemovalsTried += after.labelRemovalsTried - before.labelRemovalsTried;
-    stats.labelRemovals += after.labelRemovals - before.labelRemovals;
+    using S = ExpansionStats;
+    for (int64_t S::*count : {&S::expansionsRun, &S::expansionsSkipped, &S::graphNodes, &S::graphEdges,
+                              &S::skippedUnchanged, &S::skippedBound, &S::skippedPinBound, &S::skippedDominated,
+                              &S::improvements, &S::localExpansions, &S::labelRemovalsTried, &S::labelRemovals})
+      stats.*count += after.*count - before.*count;
   }
 
   /// Label-removal moves over the labels in use, smallest first, until a pass

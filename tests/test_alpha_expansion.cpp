@@ -21,6 +21,7 @@
 #include <functional>
 #include <random>
 #include <set>
+#include <utility>
 
 namespace parting {
 namespace {
@@ -392,6 +393,20 @@ TEST(AlphaExpansion, EnergyNeverRisesAndMatchesEvaluation) {
   }
 }
 
+/// Runs p from the same start (seed) with the default options and with
+/// `other`; expects the same labels and energy, and returns both runs' stats.
+std::pair<ExpansionStats, ExpansionStats> expectSameRun(const SegmentationProblem& p, int seed,
+                                                        const AlphaExpansionOptions& other) {
+  AlphaExpansionSolver a(p), b(p, other);
+  a.initializeRandom(seed);
+  b.initializeRandom(seed);
+  a.run();
+  b.run();
+  EXPECT_EQ(a.labels(), b.labels()) << "seed " << seed;
+  expectSameEnergy(a.energy(), b.energy());
+  return {a.stats(), b.stats()};
+}
+
 TEST(AlphaExpansion, SkippingNeverChangesTheResult) {
   for (int seed = 1; seed <= 4; ++seed) {
     Scene s = randomScene(seed + 10);
@@ -399,15 +414,9 @@ TEST(AlphaExpansion, SkippingNeverChangesTheResult) {
     p.constraints = randomConstraints(s, seed);
     AlphaExpansionOptions plain;
     plain.skipHopeless = false;
-    AlphaExpansionSolver a(p), b(p, plain);
-    a.initializeRandom(seed);
-    b.initializeRandom(seed);
-    a.run();
-    b.run();
-    EXPECT_EQ(a.labels(), b.labels()) << "seed " << seed;
-    expectSameEnergy(a.energy(), b.energy());
-    EXPECT_GT(a.stats().expansionsSkipped, 0);
-    EXPECT_LT(a.stats().expansionsRun, b.stats().expansionsRun);
+    const auto [skipping, all] = expectSameRun(p, seed, plain);
+    EXPECT_GT(skipping.expansionsSkipped, 0);
+    EXPECT_LT(skipping.expansionsRun, all.expansionsRun);
   }
 }
 
@@ -424,15 +433,9 @@ TEST(AlphaExpansion, ThePinBoundSkipsOnlyMovesThatCannotImprove) {
     if (seed > 2) p.constraints = randomConstraints(s, seed);
     AlphaExpansionOptions plain;
     plain.skipHopeless = false;
-    AlphaExpansionSolver a(p), b(p, plain);
-    a.initializeRandom(seed);
-    b.initializeRandom(seed);
-    a.run();
-    b.run();
-    EXPECT_EQ(a.labels(), b.labels()) << "seed " << seed;
-    expectSameEnergy(a.energy(), b.energy());
-    EXPECT_LE(a.stats().skippedPinBound, a.stats().skippedBound);
-    pinSkips += a.stats().skippedPinBound;
+    const ExpansionStats skipping = expectSameRun(p, seed, plain).first;
+    EXPECT_LE(skipping.skippedPinBound, skipping.skippedBound);
+    pinSkips += skipping.skippedPinBound;
   }
   EXPECT_GT(pinSkips, 0) << "no move was skipped by the bound after the reduction";
   std::printf("moves skipped by the pin bound: %lld\n", static_cast<long long>(pinSkips));
@@ -483,15 +486,9 @@ TEST(AlphaExpansion, GraphReductionNeverChangesTheResult) {
     if (seed > 2) p.constraints = randomConstraints(s, seed);
     AlphaExpansionOptions full;
     full.reduceGraph = false;
-    AlphaExpansionSolver a(p), b(p, full);
-    a.initializeRandom(seed);
-    b.initializeRandom(seed);
-    a.run();
-    b.run();
-    EXPECT_EQ(a.labels(), b.labels()) << "seed " << seed;
-    expectSameEnergy(a.energy(), b.energy());
-    nodesWith += a.stats().graphNodes;
-    nodesWithout += b.stats().graphNodes;
+    const auto [reduced, unreduced] = expectSameRun(p, seed, full);
+    nodesWith += reduced.graphNodes;
+    nodesWithout += unreduced.graphNodes;
   }
   EXPECT_LT(nodesWith, nodesWithout) << "the reduction removes variables somewhere";
 }
