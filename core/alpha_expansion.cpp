@@ -998,9 +998,9 @@ struct AlphaExpansionSolver::Impl {
     w.skipped = true;
     w.changed = 0;
     if (w.n == 0 || (options.skipHopeless && variableGain(w, alpha, near, w.n) <= eps)) return;
-    bool fixable = false;
+    bool fixable = false, reduce = options.reduceGraph;
     double gain = 0.0;
-    if (options.reduceGraph && near.hard == 0) {
+    if (reduce && near.hard == 0) {
       // No hard term near L_alpha, so none is fixable and the reduction
       // applies: fineGain runs once, on what is left (its sums over all the
       // variables, a sixth of a run on skull's MRF, would be thrown away).
@@ -1009,14 +1009,13 @@ struct AlphaExpansionSolver::Impl {
         return;
       }
       markKeepers(w, alpha, w.n);
+    } else {
+      gain = fineGain(w, alpha, w.n, &fixable);  // also marks the keepers
+      reduce = reduce && !fixable;
+    }
+    if (reduce) {
       w.n = pinKeepers(w, alpha, w.n);
       gain = w.n > 0 ? fineGain(w, alpha, w.n, &fixable) : 0.0;
-    } else {
-      gain = fineGain(w, alpha, w.n, &fixable);
-      if (!fixable && options.reduceGraph) {
-        w.n = pinKeepers(w, alpha, w.n);
-        gain = w.n > 0 ? fineGain(w, alpha, w.n, &fixable) : 0.0;
-      }
     }
     if (w.n == 0 || (gain <= eps && options.skipHopeless)) return;
     w.skipped = false;
@@ -1389,10 +1388,15 @@ struct AlphaExpansionSolver::Impl {
   }
 
   void restoreLabeling(const std::vector<int>& saved) {
+    moveFacesTo(saved);
+    refreshEnergy();
+  }
+
+  /// Moves every face whose label differs from `target` (moveFace keeps the caches current).
+  void moveFacesTo(const std::vector<int>& target) {
     ++stepIndex;
     for (int f = 0; f < model->numFaces; ++f)
-      if (labels[f] != saved[f]) moveFace(f, saved[f]);
-    refreshEnergy();
+      if (labels[f] != target[f]) moveFace(f, target[f]);
   }
 
   std::vector<int> labelsBySize() const {
@@ -1418,7 +1422,7 @@ struct AlphaExpansionSolver::Impl {
   /// order, with everything an expansion's skip tests and graph read (stamps,
   /// block sums, the order of `used`), so that both make the same moves from here.
   void takeStateOf(const Impl& o) {
-    restoreLabeling(o.labels);
+    moveFacesTo(o.labels);
     energy = o.energy;
     used = o.used;
     usedPos = o.usedPos;
