@@ -51,6 +51,10 @@ void addPipelineOptions(CLI::App* cmd, PipelineOptions& o, std::string& buildVol
                   "a part farther than this from its input (fraction of the bbox diagonal) is repaired")
       ->capture_default_str();
   cmd->add_option("--repair-rounds", o.repairRounds, "rounds of that repair, 0 = none")->capture_default_str();
+  cmd->add_option("--small-parts", o.smallPartShare,
+                  "parts with at most this share of the surface join a neighbour where the result still passes "
+                  "the checks, 0 = keep them")
+      ->capture_default_str();
   cmd->add_option("--runners-up", o.runnersUp,
                   "before repairing, try this many next-best restarts for one that needs no repair, 0 = none")
       ->capture_default_str();

@@ -59,6 +59,7 @@ struct OptimizationWorker::State {
   std::shared_ptr<const DeformedResult> deformed;
   std::shared_ptr<const DeformedDisplay> deformedDisplay;
   std::vector<int> deformedLabels;  ///< the labeling `deformed` was made from
+  PipelineOptions deformedWith;     ///< and the options (deformationDiffers)
   bool randomLabeling = false;  ///< the solver's labeling is a random start, not yet through one expansion cycle
   bool needPieces = false;   ///< make the pieces of the current deformation
   bool wantPieces = false;   ///< the user asked for pieces: remake them after every deformation
@@ -210,6 +211,12 @@ bool setsAffected(const PipelineOptions& a, const PipelineOptions& b) {
          a.buildVolume != b.buildVolume || printChanged;
 }
 
+// Options that change the deformation of a labeling (deformAndRemesh, absorbSmallParts) but not the labeling.
+bool deformationDiffers(const PipelineOptions& a, const PipelineOptions& b) {
+  return a.arapIterations != b.arapIterations || a.deform != b.deform || a.smallPartShare != b.smallPartShare ||
+         a.maxPartDeviation != b.maxPartDeviation;
+}
+
 }  // namespace
 
 void OptimizationWorker::loop() {
@@ -239,11 +246,16 @@ void OptimizationWorker::loop() {
     if (s.mesh && !snap->labels.empty() && snap->labelDirections) {
       // The parts cost ~30 ms at 400k faces; many snapshots (an edit taken,
       // a stage, a failed expansion) show the labeling of the last one.
-      const bool same = s.shownParts && s.shownLabels == snap->labels && s.shownDirections == snap->labelDirections;
+      // Once deformed, the parts are those of the deformation: small parts
+      // may have joined a neighbour there (absorbSmallParts), as in export.
+      const bool absorbed = s.deformed && s.deformed->absorbedParts > 0 && s.deformedLabels == snap->labels;
+      std::vector<int> shown = absorbed ? partLabels(*s.deformed) : std::vector<int>{};
+      const std::vector<int>& labels = absorbed ? shown : snap->labels;
+      const bool same = s.shownParts && s.shownLabels == labels && s.shownDirections == snap->labelDirections;
       if (!same) {
         s.shownParts = std::make_shared<const DisplayParts>(computeDisplayParts(
-            s.mesh->loaded.mesh, s.mesh->topology, s.mesh->normals, snap->labels, *snap->labelDirections));
-        s.shownLabels = snap->labels;
+            s.mesh->loaded.mesh, s.mesh->topology, s.mesh->normals, labels, *snap->labelDirections));
+        s.shownLabels = labels;
         s.shownDirections = snap->labelDirections;
       }
       snap->parts = s.shownParts;
@@ -320,6 +332,10 @@ void OptimizationWorker::loop() {
         s.converged = false;
         s.forgetRemovals();
       }
+      // The shown deformation is of other ARAP or small-part settings: made
+      // again where the worker deforms by itself (settle).
+      if (s.deformed && s.converged && options_.autoDeform && deformationDiffers(s.deformedWith, s.options))
+        s.needDeform = true;
       s.haveOptions = true;
       if (s.pieces) s.piecesStale = true;
       if (s.wantPieces) s.needPieces = true;  // a wall or tool change needs no new labeling
@@ -469,10 +485,12 @@ void OptimizationWorker::loop() {
     }
     std::vector<int> labels = s.solver->labels();
     timed("deform", [&] {
-      s.deformed = std::make_shared<const DeformedResult>(
-          deformAndRemesh(*s.mesh, *s.sets, labels, s.constraints, s.options, stageProgress));
+      s.deformed = std::make_shared<const DeformedResult>(absorbSmallParts(
+          *s.mesh, *s.sets, labels, s.constraints, s.options,
+          deformAndRemesh(*s.mesh, *s.sets, labels, s.constraints, s.options, stageProgress), stageProgress));
     });
     s.deformedLabels = std::move(labels);
+    s.deformedWith = s.options;
     s.deformedDisplay = std::make_shared<const DeformedDisplay>(makeDeformedDisplay(*s.deformed, minFacing(s.options)));
     s.needDeform = s.deformAsked = false;
     s.stage = s.converged ? "converged" : "idle";
@@ -487,7 +505,8 @@ void OptimizationWorker::loop() {
   // The current labeling and its deformation as runPipeline would return them,
   // with the process stage run (issue #5): what export writes and the pieces view shows.
   auto processResult = [&](const Progress& stageProgress) {
-    if (!s.deformed || s.deformedLabels != s.solver->labels()) deformNow(stageProgress);
+    if (!s.deformed || s.deformedLabels != s.solver->labels() || deformationDiffers(s.deformedWith, s.options))
+      deformNow(stageProgress);
     PipelineResult result;
     result.options = s.options;
     result.directions = s.directions;

@@ -118,7 +118,8 @@ json totalsJson(const PreparedMesh& mesh, const PipelineResult& r, double hausdo
     maxDisp = std::max(maxDisp, v.norm());
   }
   meanDisp /= std::max<size_t>(1, d.vertexDisplacement.size());
-  std::set<int> labels(r.segmentation.labels.begin(), r.segmentation.labels.end());
+  std::set<int> labels;  // of the parts: an absorbed small part may have been its label's only use
+  for (const Part& p : d.parts) labels.insert(p.label);
   return {{"parts", d.parts.size()},
           {"labels_used", labels.size()},
           {"candidate_sets", r.sets.size()},
@@ -135,6 +136,8 @@ json totalsJson(const PreparedMesh& mesh, const PipelineResult& r, double hausdo
           {"repair_rounds", r.repairRounds},
           {"repaired_set_entries", r.repairedEntries},
           {"repair_moved_faces", r.repairMovedFaces},
+          {"small_parts_absorbed", d.absorbedParts},
+          {"small_part_faces_absorbed", d.absorbedFaces},
           {"removable_rounds", r.removableRounds},
           {"mean_displacement", diag > 0 ? meanDisp / diag : 0.0},
           {"max_displacement", diag > 0 ? maxDisp / diag : 0.0},

@@ -8,6 +8,7 @@
 #include "core/height_field_remesh.h"
 #include "core/occlusion.h"
 #include "core/set_repair.h"
+#include "core/small_parts.h"
 
 #include <algorithm>
 #include <chrono>
@@ -118,6 +119,8 @@ void validatePipelineOptions(const PipelineOptions& o) {
           "--max-deviation must be a positive fraction of the bounding-box diagonal");
   require(o.repairRounds >= 0 && o.repairRounds <= 100, "--repair-rounds must be in [0, 100]");
   require(o.runnersUp >= 0 && o.runnersUp <= 1000, "--runners-up must be in [0, 1000]");
+  require(std::isfinite(o.smallPartShare) && o.smallPartShare >= 0.0 && o.smallPartShare <= 1.0,
+          "--small-parts must be a share of the surface area in [0, 1]");
   if (o.buildVolume)
     for (int i = 0; i < 3; ++i)
       require(std::isfinite((*o.buildVolume)[i]) && (*o.buildVolume)[i] > 0.0,
@@ -368,6 +371,101 @@ DeformedResult deformAndRemesh(const PreparedMesh& mesh, const std::vector<Candi
   return out;
 }
 
+std::vector<int> partLabels(const DeformedResult& d) {
+  std::vector<int> labels(d.facePart.size());
+  for (size_t f = 0; f < labels.size(); ++f) labels[f] = d.parts[d.facePart[f]].label;
+  return labels;
+}
+
+namespace {
+
+// Whether part `np` of `d`, which holds absorbed faces, is kept
+// (absorbSmallParts): the checker's per-part tests on the emitted surface,
+// and a deviation bound that absorbing cannot loosen beyond
+// kSmallPartDeviation.
+bool absorbingPartPasses(const PreparedMesh& mesh, const DeformedResult& base, const DeformedResult& d,
+                         const std::vector<int>& labels, int np,
+                         const PipelineOptions& options, double diagonal) {
+  if (std::binary_search(d.failedParts.begin(), d.failedParts.end(), np)) return false;
+  double before = 0.0;
+  for (const int f : d.parts[np].faces) before = std::max(before, base.partDeviation[base.facePart[f]]);
+  const double bound = std::min(options.maxPartDeviation, std::max(kSmallPartDeviation, before));
+  if (d.partDeviation[np] > bound) return false;
+  // The sampled distance can miss a few moved faces in a large part; their
+  // vertices' displacement bounds how far they went.
+  for (const int f : d.parts[np].faces) {
+    if (labels[f] == d.parts[np].label) continue;
+    for (const int v : mesh.unit.F[f])
+      if (d.vertexDisplacement[v].norm() > bound * diagonal) return false;
+  }
+  const TriMesh part = extractPartMesh(d.deformed, d.deformedFacePart, np);  // as part_NN.obj has it
+  const Vec3& dir = d.parts[np].direction;
+  if (!checkC1(part, dir).ok || !checkC2(part, dir).ok || !checkConnected(part).ok) return false;
+  return !options.buildVolume || checkC4(part, dir, *options.buildVolume).ok;
+}
+
+}  // namespace
+
+DeformedResult absorbSmallParts(const PreparedMesh& mesh, const std::vector<CandidateSet>& sets,
+                                const std::vector<int>& labels, const UserConstraints& constraints,
+                                const PipelineOptions& options, DeformedResult base, const Progress& progress,
+                                StageTimes* times) {
+  if (options.process == Process::Print || options.shell || !(options.smallPartShare > 0.0)) return base;
+  const StageTimer timer(times, "small parts");
+  const SmallPartOptions sopt{options.smallPartShare};
+  const double diagonal = boundingBoxDiagonal(mesh.loaded.mesh);
+  // The offered parts' faces, joined, deformed and judged; the parts that hold them.
+  const auto judge = [&](const std::vector<Absorption>& offers, DeformedResult& d) {
+    d = deformAndRemesh(mesh, sets, applyAbsorptions(labels, base.parts, offers), constraints, options, progress);
+    std::vector<int> verdict(d.parts.size(), -1);  // -1 not judged yet
+    std::vector<char> ok(offers.size());
+    for (size_t i = 0; i < offers.size(); ++i) {
+      const int np = d.facePart[base.parts[offers[i].part].faces.front()];
+      if (verdict[np] < 0) verdict[np] = absorbingPartPasses(mesh, base, d, labels, np, options, diagonal);
+      ok[i] = verdict[np];
+    }
+    return ok;
+  };
+  std::vector<Absorption> kept, refused;
+  DeformedResult result;
+  bool resultIsKept = false;  // `result` is the deformation of exactly `kept`
+  // Each attempt deforms the whole labeling once; one offer per receiving
+  // part per attempt (proposeAbsorptions). An attempt that keeps nothing
+  // ends them: what is left are the larger parts at folds (horse, fertility:
+  // the third attempt kept none or one).
+  constexpr int kAttempts = 3;
+  for (int attempt = 0; attempt < kAttempts; ++attempt) {
+    std::vector<int> skip;
+    for (const Absorption& a : kept) skip.push_back(a.part);
+    const std::vector<Absorption> offers = proposeAbsorptions(mesh.unit, mesh.topology, mesh.normals, mesh.areas,
+                                                              base.parts, base.facePart, constraints.noDeform,
+                                                              refused, skip, sopt);
+    if (offers.empty()) break;
+    progress.report("small parts", double(attempt) / kAttempts);
+    std::vector<Absorption> all = kept;
+    all.insert(all.end(), offers.begin(), offers.end());
+    const std::vector<char> ok = judge(all, result);
+    bool allKept = true, anyKept = false;
+    for (size_t i = kept.size(); i < all.size(); ++i) {
+      (ok[i] ? kept : refused).push_back(all[i]);
+      allKept = allKept && ok[i];
+      anyKept = anyKept || ok[i];
+    }
+    resultIsKept = allKept;
+    if (!anyKept) break;
+  }
+  if (kept.empty()) return base;
+  if (!resultIsKept) {
+    // Parts are deformed independently with their boundaries fixed (Sec 6),
+    // so the kept offers pass again without the refused ones; checked anyway.
+    const std::vector<char> ok = judge(kept, result);
+    if (std::find(ok.begin(), ok.end(), 0) != ok.end()) return base;
+  }
+  result.absorbedParts = static_cast<int>(kept.size());
+  for (const Absorption& a : kept) result.absorbedFaces += static_cast<int>(base.parts[a.part].faces.size());
+  return result;
+}
+
 namespace {
 
 // The search continued on reduced candidate sets from the current labeling
@@ -555,6 +653,8 @@ PipelineResult runPipeline(const PreparedMesh& mesh, const UserConstraints& cons
   r.deformed = deformAndRemesh(mesh, r.sets, r.segmentation.labels, constraints, options, progress, &r.times);
   preferRunnerUp(mesh, constraints, options, std::move(model), std::move(restarts), sopt, progress, r);
   repairFailingParts(mesh, constraints, options, progress, r);
+  r.deformed = absorbSmallParts(mesh, r.sets, r.segmentation.labels, constraints, options, std::move(r.deformed),
+                                progress, &r.times);
   return r;
 }
 
@@ -585,6 +685,8 @@ std::string requireRemovableMold(const PreparedMesh& mesh, const UserConstraints
       return why;
     }
     repairFailingParts(mesh, constraints, r.options, progress, r);
+    r.deformed = absorbSmallParts(mesh, r.sets, r.segmentation.labels, constraints, r.options,
+                                  std::move(r.deformed), progress, &r.times);
     r.removableRounds = round + 1;
     r.mold.reset();
     runProcessStage(mesh, r, progress);

@@ -53,6 +53,9 @@ struct PipelineOptions {
                                   ///< remeshing could not fix, gives up its flipped faces and the
                                   ///< segmentation continues (see repairRounds)
   int repairRounds = 3;         ///< at most this many such rounds; 0 = emit the first result as it is
+  double smallPartShare = 0.01; ///< parts with at most this share of the surface area are offered to a
+                                ///< neighbour and join it where the deformed result passes the checks
+                                ///< (absorbSmallParts, --small-parts); 0 = keep every part as segmented
   int runnersUp = 3;            ///< before repairing, deform up to this many next restarts by energy and take
                                 ///< the first whose parts need no repair; 0 = always the lowest energy (Sec 5.2)
 };
@@ -122,12 +125,36 @@ struct DeformedResult {
   std::vector<int> failedParts;     ///< ascending ids of the parts `failures` speaks of
   std::vector<double> partDeviation;///< per part: sampled Hausdorff distance of its emitted surface to its
                                     ///< input faces, fraction of the input's bbox diagonal
+  int absorbedParts = 0;            ///< small parts of the labeling that joined a neighbour (absorbSmallParts)
+  int absorbedFaces = 0;            ///< their faces
 };
 
 DeformedResult deformAndRemesh(const PreparedMesh& mesh, const std::vector<CandidateSet>& sets,
                                const std::vector<int>& labels, const UserConstraints& constraints,
                                const PipelineOptions& options, const Progress& progress = {},
                                StageTimes* times = nullptr);
+
+/// Per face of the prepared mesh, the label of its part in `d` (the
+/// labeling it was made from, with absorbed small parts relabelled).
+std::vector<int> partLabels(const DeformedResult& d);
+
+/// Small parts joined to a neighbour (core/small_parts.h). `base` is
+/// deformAndRemesh's result for `labels`. Each part with at most
+/// options.smallPartShare of the surface is offered to a neighbour; the offers
+/// are deformed and remeshed together, and an offer is kept only where the
+/// part it joins comes out of the remeshing with (C1), (C2) (and C4 with a
+/// build volume) holding as `parting check` decides them, edge-connected, and
+/// no farther from its input than kSmallPartDeviation or than its own parts
+/// were before (never beyond options.maxPartDeviation). A refused part is
+/// offered to its next neighbour in the next attempt (three at most, each one
+/// deformation of the whole labeling, and a last one when some were refused). Returns `base` when no
+/// offer is kept, for --process print (undeformedParts merges there) and
+/// with --shell (a joined part's seams would need Eq. 4 afresh).
+inline constexpr double kSmallPartDeviation = 0.005;
+DeformedResult absorbSmallParts(const PreparedMesh& mesh, const std::vector<CandidateSet>& sets,
+                                const std::vector<int>& labels, const UserConstraints& constraints,
+                                const PipelineOptions& options, DeformedResult base, const Progress& progress = {},
+                                StageTimes* times = nullptr);
 
 /// Everything a full run produces.
 struct PipelineResult {

@@ -114,7 +114,8 @@ nlohmann::json optionsToJson(const PipelineOptions& o) {
                       {"arap_iterations", o.arapIterations},
                       {"deform", o.deform},
                       {"max_part_deviation", o.maxPartDeviation},
-                      {"repair_rounds", o.repairRounds}};
+                      {"repair_rounds", o.repairRounds},
+                      {"small_part_share", o.smallPartShare}};
   if (o.buildVolume) j["build_volume"] = {o.buildVolume->x(), o.buildVolume->y(), o.buildVolume->z()};
   else j["build_volume"] = nullptr;
   j["process"] = processName(o.process);
@@ -141,6 +142,7 @@ PipelineOptions optionsFromJson(const nlohmann::json& j, const std::string& sour
   readField(j, "deform", &o.deform, source);
   readField(j, "max_part_deviation", &o.maxPartDeviation, source);
   readField(j, "repair_rounds", &o.repairRounds, source);
+  readField(j, "small_part_share", &o.smallPartShare, source);
   if (j.contains("build_volume") && !j["build_volume"].is_null()) {
     o.buildVolume = readVec3(j["build_volume"], source, "options.build_volume");
   }

@@ -65,6 +65,7 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{"constraints", "ok.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n", "--constraints /nonexistent/c.json",
                 "c.json"},
         BadCase{"unknownflag", "ok.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n", "--frobnicate", "--frobnicate"},
+        BadCase{"smallparts", "ok.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n", "--small-parts 2", "--small-parts"},
         BadCase{"lambda", "ok.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n", "--lambda nan", "--lambda"},
         BadCase{"toolradius", "ok.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n", "--process mill --tool-radius -1",
                 "--tool-radius"},

@@ -364,6 +364,32 @@ TEST(Worker, AStrokeStopsTheDeformationWhichRunsAgainAfterIt) {
   EXPECT_EQ(snap->deformed->facePart, snap->parts->facePart) << "the deformation is of the new labeling";
 }
 
+// ARAP iterations or the small-part share change the deformation, not the
+// labeling: a settled labeling is deformed again with them, as export would.
+TEST(Worker, NewDeformationSettingsDeformTheSettledLabelingAgain) {
+  const auto mesh = prepared(makeDefaultModel());
+  OptimizationWorker worker;  // deforms by itself after convergence
+  worker.setMesh(mesh);
+  PipelineOptions o = fastOptions();
+  o.smallPartShare = 0.0;
+  worker.setOptions(o, 1);
+  worker.run();
+  auto snap = waitConvergedWhere(worker, [](const Snapshot& s) { return s.deformed != nullptr; }, 120);
+  ASSERT_TRUE(snap);
+  const auto first = snap->deformed;
+  const std::vector<int> labels = snap->labels;
+  EXPECT_EQ(first->absorbedParts, 0);
+  o.smallPartShare = 0.01;
+  o.arapIterations = 3;
+  worker.setOptions(o, 2);
+  snap = waitConvergedWhere(
+      worker, [&](const Snapshot& s) { return s.optionsVersion == 2 && s.deformed && s.deformed != first; }, 120);
+  ASSERT_TRUE(snap) << "the settled labeling should be deformed again";
+  EXPECT_EQ(snap->labels, labels);
+  ASSERT_TRUE(snap->parts);
+  EXPECT_EQ(snap->deformed->facePart, snap->parts->facePart);
+}
+
 // A stroke that cannot be met, made while the settled labeling deforms:
 // the deformation stops and does not run for the infeasible labeling.
 TEST(Worker, AnInfeasibleStrokeStopsTheDeformationForGood) {

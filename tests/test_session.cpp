@@ -25,6 +25,7 @@ Session sampleSession() {
   s.options.buildVolume = Vec3(10, 20, 30);
   s.options.arapIterations = 4;
   s.options.deform = false;
+  s.options.smallPartShare = 0.002;
   s.options.mold.wall = 2.5;
   s.options.mold.clearance = 0.2;
   s.constraints.resize(6);
@@ -48,6 +49,7 @@ TEST(Session, RoundTripKeepsEveryField) {
   EXPECT_EQ(r.options.directions, 123);
   EXPECT_FALSE(r.options.refineDirections);
   EXPECT_EQ(r.options.restarts, 3);
+  EXPECT_EQ(r.options.smallPartShare, 0.002);
   EXPECT_EQ(r.options.seed, 77u);
   EXPECT_FALSE(r.options.shell);
   ASSERT_TRUE(r.options.buildVolume);

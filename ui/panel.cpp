@@ -63,11 +63,15 @@ void parameterSection(EditorState& s) {
   }
   ImGui::InputInt("ARAP iterations", &o.arapIterations);
   trackEdit(s, "ARAP iterations");
+  // absorbSmallParts: 0 keeps the parts exactly as segmented.
+  ImGui::InputDouble("small parts (share of area)", &o.smallPartShare, 0.005, 0.05, "%.4f");
+  trackEdit(s, "small parts");
   if (o.directions < 1) o.directions = 1;
   if (o.restarts < 1) o.restarts = 1;
   if (o.arapIterations < 0) o.arapIterations = 0;
   if (o.gamma < 0) o.gamma = 0;
   if (o.lambda < 0) o.lambda = 0;
+  o.smallPartShare = std::isfinite(o.smallPartShare) ? std::clamp(o.smallPartShare, 0.0, 1.0) : 0.0;
   processSection(s);
 }
 

@@ -61,7 +61,8 @@ struct Snapshot {
   int setCount = 0;                   ///< number of candidate sets (labels)
   std::vector<int> labels;            ///< per face label (index into labelDirections); empty = none yet
   std::shared_ptr<const std::vector<Vec3>> labelDirections;  ///< per label direction (shared across snapshots)
-  std::shared_ptr<const DisplayParts> parts;                 ///< parts of `labels`
+  std::shared_ptr<const DisplayParts> parts;                 ///< parts of `labels`; once `deformed` is of
+                                                             ///< `labels`, its parts (small parts absorbed)
   Energy energy;                      ///< Eq. 5 of `labels`
   int64_t expansions = 0;             ///< expansion steps since the last (re)start
   std::vector<int> hardViolations;    ///< faces touching an infinite term (infeasible constraints)

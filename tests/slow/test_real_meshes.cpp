@@ -24,6 +24,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -80,7 +81,9 @@ TEST_P(RealMesh, SegmentedPartsPassTheCheckAndStayClose) {
   // (so its exit code is not asserted), but writes its result.json.
   const std::string direct = dir + "/direct";
   const std::string unrepaired = dir + "/unrepaired";
-  const std::string common = " --directions 200 --restarts 2 --repair-rounds 0 " + std::string(c.args) + " --quiet";
+  // --small-parts 0: the small parts joined after deformation could differ between the two.
+  const std::string common =
+      " --directions 200 --restarts 2 --repair-rounds 0 --small-parts 0 " + std::string(c.args) + " --quiet";
   test::runCommand(exe + " segment '" + *path + "' -o '" + unrepaired + "'" + common, &log);
   test::runCommand(exe + " segment '" + *path + "' -o '" + direct + "'" + common + " --no-deform", &log);
   nlohmann::json unrepairedResult, directResult;
@@ -110,7 +113,42 @@ INSTANTIATE_TEST_SUITE_P(Shared, RealMesh,
                            return name;
                          });
 
-// --clearance on a scan cut into many parts (fertility, 33 pieces): every
+// Fertility's segmentation leaves parts of 1-11 faces where three labels meet
+// (33 parts at 200 directions, 2 restarts); after deformation they join a
+// neighbour (absorbSmallParts) and the result still passes the check, as
+// close to its input as the absorption's bound allows.
+TEST(RealMeshSmallParts, FertilitysSmallPartsJoinTheirNeighbours) {
+  const auto path = test::sharedMesh("fertility.ply");
+  if (!path) GTEST_SKIP() << "fertility.ply not found";
+  const std::string dir = test::scratchDir("real_meshes_fertility_small_parts");
+  const std::string exe = test::partingExecutable();
+  const auto segment = [&](const std::string& out, const std::string& args) {
+    std::string log;
+    const int rc = test::runCommand(exe + " segment '" + *path + "' -o '" + out +
+                                        "' --directions 200 --restarts 2 --process surface --quiet " + args,
+                                    &log);
+    EXPECT_EQ(rc, 0) << log;
+    nlohmann::json result;
+    std::ifstream(out + "/result.json") >> result;
+    return result.at("totals");
+  };
+  const nlohmann::json kept = segment(dir + "/kept", "--small-parts 0");
+  const nlohmann::json joined = segment(dir + "/joined", "");
+  std::string checkOut;
+  EXPECT_EQ(test::runCommand(exe + " check '" + *path + "' '" + dir + "/joined'", &checkOut), 0) << checkOut;
+  const int absorbed = joined.at("small_parts_absorbed").get<int>();
+  std::printf("fertility: %d parts as segmented, %d after %d small parts joined (%d faces); Hausdorff %.4f -> %.4f\n",
+              kept.at("parts").get<int>(), joined.at("parts").get<int>(), absorbed,
+              joined.at("small_part_faces_absorbed").get<int>(), kept.at("hausdorff").get<double>(),
+              joined.at("hausdorff").get<double>());
+  EXPECT_EQ(kept.at("small_parts_absorbed").get<int>(), 0);
+  EXPECT_GT(absorbed, 0);
+  EXPECT_LE(joined.at("parts").get<int>(), kept.at("parts").get<int>() - absorbed);
+  // Each joined part ends within max(0.5%, its parts' own distance before); sampled, so 2% slack.
+  EXPECT_LE(joined.at("hausdorff").get<double>(), 1.02 * std::max(0.005, kept.at("hausdorff").get<double>()));
+}
+
+// --clearance on a scan cut into many parts (fertility, 26 pieces): every
 // piece is still a valid solid and every measured gap below the clearance is
 // reported. The sweeps' cuts once left coincident vertices that crashed
 // CGAL's corefinement here (the process died with SIGSEGV). About 30 s.
