@@ -19,9 +19,13 @@ LoadedMesh defaultModel() { return loadedFromMemory(makeDefaultModel(), "(built-
 void printSummary(const PipelineResult& result, const CheckReport& report, const std::string& outDir) {
   const DeformedResult& d = result.deformed;
   const Energy& e = result.segmentation.energy;
-  const std::set<int> labels(result.segmentation.labels.begin(), result.segmentation.labels.end());
+  std::set<int> labels;
+  for (const Part& p : d.parts) labels.insert(p.label);
   std::fprintf(stderr, "parting: %zu parts along %zu directions; seam length %.4g, energy %.6g (unit cube)\n",
                d.parts.size(), labels.size(), e.seam, e.finite());
+  if (d.absorbedParts > 0)
+    std::fprintf(stderr, "parting: %d small part%s (%d faces) joined a neighbour after deformation (--small-parts)\n",
+                 d.absorbedParts, d.absorbedParts == 1 ? "" : "s", d.absorbedFaces);
   if (result.options.process != Process::Print)
     std::fprintf(stderr, "parting: C1 violations %d before ARAP, %d after; %d faces remeshed; Hausdorff %.3g%% of the diagonal\n",
                  d.violatingBefore, d.violatingAfterArap, d.remeshedFaces, 100.0 * report.hausdorff);
