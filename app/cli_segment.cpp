@@ -87,6 +87,7 @@ int runSegment(const SegmentArgs& args) {
     const CheckReport report = checkOutputDirectory(checkedInput, args.outDir, CheckOptions{}, cli.progress());
     if (!args.quiet) printSummary(result, report, args.outDir);
     if (const std::string w = deviationWarning(result); !w.empty()) std::fprintf(stderr, "parting: %s\n", w.c_str());
+    if (!result.repairNote.empty()) std::fprintf(stderr, "parting: %s\n", result.repairNote.c_str());
     for (const std::string& f : result.deformed.failures) std::fprintf(stderr, "parting: constraint not met: %s\n", f.c_str());
     if (!report.ok) {
       std::fprintf(stderr, "%s", report.toTable().c_str());

@@ -497,6 +497,9 @@ void OptimizationWorker::loop() {
     s.log(LogEntry::Level::Info, "deformed: " + std::to_string(s.deformed->violatingBefore) + " -> " +
                                      std::to_string(s.deformed->violatingAfterArap) + " faces violate (C1), " +
                                      std::to_string(s.deformed->remeshedFaces) + " remeshed");
+    if (s.deformed->absorbedParts > 0)
+      s.log(LogEntry::Level::Info, std::to_string(s.deformed->absorbedParts) + " small parts (" +
+                                       std::to_string(s.deformed->absorbedFaces) + " faces) joined a neighbour");
     for (const std::string& f : s.deformed->failures) s.log(LogEntry::Level::Warning, f);
     if (s.pieces) s.piecesStale = true;
     if (s.wantPieces) s.needPieces = true;

@@ -82,16 +82,28 @@ CheckItem checkC1(const TriMesh& part, const Vec3& dIn, double tol) {
                     fmt(centroid(part, worst)) + ", d.n/|n| = " + fmt(worstValue));
 }
 
-CheckItem checkC2(const TriMesh& part, const Vec3& d) {
-  if (!(d.norm() > 0.0)) return failed("C2", 1, "direction is zero");
+CheckItem checkC2(const TriMesh& part, const Vec3& dIn, double tol) {
+  if (!(dIn.norm() > 0.0)) return failed("C2", 1, "direction is zero");
+  const Vec3 d = dIn.normalized();
   const ProjectionFrame frame = makeFrame(d);
   std::vector<Vec2> points(part.V.size());
   for (size_t i = 0; i < points.size(); ++i) points[i] = frame.project(part.V[i]);
+  // Vertical faces (see check.h) are left out; `tested` maps back to part faces.
+  std::vector<Face> faces;
+  std::vector<int> tested;
+  faces.reserve(part.F.size());
+  tested.reserve(part.F.size());
+  for (int f = 0; f < part.numFaces(); ++f) {
+    const Vec3 n = faceAreaVector(part, f);
+    if (std::abs(d.dot(n)) <= tol * n.norm()) continue;
+    faces.push_back(part.F[f]);
+    tested.push_back(f);
+  }
   // Sec 3 (C2): with (C1) a part is a height field iff its projection is
   // injective, i.e. no two faces overlap with positive area (exact predicates).
-  const auto pairs = findOverlappingTriangles(points, part.F);
+  const auto pairs = findOverlappingTriangles(points, faces);
   if (pairs.empty()) return {"C2", true, "projection along d is injective"};
-  const auto [f, g] = pairs.front();
+  const int f = tested[pairs.front().first], g = tested[pairs.front().second];
   return failed("C2", static_cast<int>(pairs.size()),
                 std::to_string(pairs.size()) + " overlapping face pairs in the projection; first: faces " +
                     std::to_string(f) + " at " + fmt(centroid(part, f)) + " and " + std::to_string(g) + " at " +

@@ -78,7 +78,11 @@ CheckItem checkC1(const TriMesh& part, const Vec3& d, double tol = 1e-9);
 
 /// C2 (Sec 3): no two faces overlap with positive area when projected along d
 /// (makeFrame(d), exact predicates of core/overlap.h). Detail: count, first pair.
-CheckItem checkC2(const TriMesh& part, const Vec3& d);
+/// A face with |d.n| <= tol |n| (C1's round-off tolerance) is vertical: its
+/// projection has zero area and overlaps nothing. The exact test would judge
+/// the rounding of its sliver instead (a CAD side face with a direction in its
+/// plane up to 1e-17 "overlapped" its neighbours).
+CheckItem checkC2(const TriMesh& part, const Vec3& d, double tol = 1e-9);
 
 /// An edge present in two part files (vertices matched by exact coordinates).
 /// Side s has face `face[s]` of part `part[s]` whose edge `corner[s]` runs

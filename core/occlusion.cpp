@@ -79,6 +79,7 @@ struct Scratch {
   std::vector<int> found;
   std::vector<uint8_t> contact;   ///< per entry: segmentTriangleContact bits, kDegenerate
   std::vector<int> region, queue;
+  std::vector<std::array<int, 3>> neighbourEntry;  ///< per entry: the entry across each edge, -1 outside the set
   std::vector<std::pair<int, int>> pairs;
   OverlapScratch overlap;
   SegmentQuery boundaryQuery;
@@ -380,11 +381,10 @@ void growRegion(SetContext& c, int seed, int id) {
   s.queue.clear();
   s.queue.push_back(seed);
   for (size_t q = 0; q < s.queue.size(); ++q) {
-    const int i = s.queue[q], f = c.set.faces[i];
+    const int i = s.queue[q];
     for (int k = 0; k < 3; ++k) {
       if (s.contact[i] & (kContactEdge0 << k)) continue;
-      const int g = c.topo.faceNeighbors[f][k];
-      const int j = g >= 0 ? s.entryOf[g] - 1 : -1;
+      const int j = s.neighbourEntry[i][k];
       if (j < 0 || s.region[j] >= 0 || (s.contact[j] & kNoRegion)) continue;
       s.region[j] = id;
       s.queue.push_back(j);
@@ -402,6 +402,16 @@ void markByWinding(SetContext& c) {
   findBoundaryContacts(c);
   s.boundaryQuery.build(s.proj, s.segments);
   s.region.assign(n, -1);
+  // The regions grow in breadth-first order, which jumps about the mesh: the
+  // entries' neighbours are read once, in face order (the set is sorted), so
+  // the growing reads only this compact table (skull x4, 400k faces: the
+  // stage 15.4 s -> 14.4 s; the mesh-wide lookups were its hottest load).
+  s.neighbourEntry.resize(n);
+  for (int i = 0; i < n; ++i)
+    for (int k = 0; k < 3; ++k) {
+      const int g = c.topo.faceNeighbors[c.set.faces[i]][k];
+      s.neighbourEntry[i][k] = g >= 0 ? s.entryOf[g] - 1 : -1;
+    }
   int regions = 0;
   for (int seed = 0; seed < n; ++seed) {
     if (s.contact[seed] & kContactInterior) s.isAgainst[seed] = 1;

@@ -136,6 +136,7 @@ json totalsJson(const PreparedMesh& mesh, const PipelineResult& r, double hausdo
           {"repair_rounds", r.repairRounds},
           {"repaired_set_entries", r.repairedEntries},
           {"repair_moved_faces", r.repairMovedFaces},
+          {"repair_note", r.repairNote},
           {"small_parts_absorbed", d.absorbedParts},
           {"small_part_faces_absorbed", d.absorbedFaces},
           {"removable_rounds", r.removableRounds},

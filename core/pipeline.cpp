@@ -471,11 +471,12 @@ namespace {
 // The search continued on reduced candidate sets from the current labeling
 // (faces that lost their label's entry relabelled first); a fresh search if
 // that start keeps hard terms. On success the sets, labeling and parts of `r`
-// are replaced and true returned; false (and `r` untouched) when no labeling
+// are replaced and true returned; false (and `r` untouched but for
+// `*hardLeft`, the hard terms of the best labeling found) when no labeling
 // without hard terms was found.
 bool resegment(const PreparedMesh& mesh, const UserConstraints& constraints, const PipelineOptions& options,
                std::vector<CandidateSet> sets, int round, const char* stage, const Progress& progress,
-               PipelineResult& r) {
+               PipelineResult& r, int64_t* hardLeft = nullptr) {
   SegmentResult next;
   int64_t moved = 0;
   {
@@ -506,6 +507,7 @@ bool resegment(const PreparedMesh& mesh, const UserConstraints& constraints, con
       next = segment(model, sopt, progress);
     }
   }
+  if (hardLeft) *hardLeft = next.energy.hard;
   if (next.energy.hard > 0) return false;  // keep the emitted-able result we have
   r.sets = std::move(sets);
   r.segmentation = std::move(next);
@@ -534,8 +536,10 @@ std::vector<int> labelsToBar(const PipelineResult& r) {
   return labels;
 }
 
-void repairFailingParts(const PreparedMesh& mesh, const UserConstraints& constraints, const PipelineOptions& options,
-                        const Progress& progress, PipelineResult& r) {
+// Returns why it stopped with parts still failing where the reason is not in
+// their own failures (the search found no labeling), else "".
+std::string repairFailingParts(const PreparedMesh& mesh, const UserConstraints& constraints,
+                               const PipelineOptions& options, const Progress& progress, PipelineResult& r) {
   // Sec 6.4's remeshing is the paper's last resort; it fails where a flipped
   // region absorbed by the gamma-relaxation (Sec 4.1) reaches the part
   // boundary or folds under the part, and ARAP fixes deep folds (d.n near -1)
@@ -546,16 +550,25 @@ void repairFailingParts(const PreparedMesh& mesh, const UserConstraints& constra
   std::vector<char> takenBefore;  // faces an earlier round took (removeFlippedEntries)
   for (int round = 0; round < options.repairRounds; ++round) {
     const std::vector<int> bad = partsToRepair(r.deformed, options.maxPartDeviation);
-    if (bad.empty()) return;
+    if (bad.empty()) return "";
     std::vector<CandidateSet> sets = r.sets;
     const int64_t removed =
         removeFlippedEntries(sets, r.deformed.parts, r.deformed.facePart, bad, mesh.areas, takenBefore);
-    if (removed == 0) return;
+    if (removed == 0) return "";
     progress.report("repair", double(round + 1) / options.repairRounds);
-    if (!resegment(mesh, constraints, options, std::move(sets), round, "segmentation (repair)", progress, r)) return;
+    int64_t hardLeft = 0;
+    if (!resegment(mesh, constraints, options, std::move(sets), round, "segmentation (repair)", progress, r,
+                   &hardLeft)) {
+      // Said, not only left to the check: the failing parts stay as they are.
+      return "repair round " + std::to_string(round + 1) +
+             ": without the failing parts' flipped faces in their sets, no labeling without forbidden seams was "
+             "found (" + std::to_string(hardLeft) +
+             " hard terms left), so those parts are emitted as they are; try more --directions or a smaller --gamma";
+    }
     r.repairRounds = round + 1;
     r.repairedEntries += removed;
   }
+  return "";
 }
 
 // Sec 5.2 keeps the restart of lowest energy. When its parts need the repair
@@ -645,6 +658,16 @@ PipelineResult runPipeline(const PreparedMesh& mesh, const UserConstraints& cons
                                 describeFaces(mesh, faces) + "); run without --shell, or with more --directions",
                             faces);
     }
+    const bool painted = std::any_of(constraints.noSeam.begin(), constraints.noSeam.end(), [](uint8_t c) { return c; }) ||
+                         std::any_of(constraints.noDeform.begin(), constraints.noDeform.end(), [](uint8_t c) { return c; });
+    if (!painted && !options.buildVolume)
+      // Nothing the user asked for: the sets themselves admit no labeling
+      // (faces flipped or occluded in every set that holds them, Eq. 7).
+      throw InfeasibleError("the search found no labeling without forbidden seams in the candidate sets: " + count +
+                                " hard terms remain (" + describeFaces(mesh, faces) +
+                                "), at faces flipped or occluded in the sets that reach them (Eq. 7; typically a "
+                                "thin fold or a knife edge); try more --directions or a smaller --gamma",
+                            faces);
     throw InfeasibleError("the constraints cannot all be met: " + count + " hard terms remain (" +
                               describeFaces(mesh, faces) +
                               "); relax the no-seam / no-deformation regions or the build volume",
@@ -652,9 +675,10 @@ PipelineResult runPipeline(const PreparedMesh& mesh, const UserConstraints& cons
   }
   r.deformed = deformAndRemesh(mesh, r.sets, r.segmentation.labels, constraints, options, progress, &r.times);
   preferRunnerUp(mesh, constraints, options, std::move(model), std::move(restarts), sopt, progress, r);
-  repairFailingParts(mesh, constraints, options, progress, r);
+  const std::string stuck = repairFailingParts(mesh, constraints, options, progress, r);
   r.deformed = absorbSmallParts(mesh, r.sets, r.segmentation.labels, constraints, options, std::move(r.deformed),
                                 progress, &r.times);
+  r.repairNote = stuck;
   return r;
 }
 
@@ -684,9 +708,10 @@ std::string requireRemovableMold(const PreparedMesh& mesh, const UserConstraints
       r = std::move(original);
       return why;
     }
-    repairFailingParts(mesh, constraints, r.options, progress, r);
+    const std::string stuck = repairFailingParts(mesh, constraints, r.options, progress, r);
     r.deformed = absorbSmallParts(mesh, r.sets, r.segmentation.labels, constraints, r.options,
                                   std::move(r.deformed), progress, &r.times);
+    r.repairNote = stuck;
     r.removableRounds = round + 1;
     r.mold.reset();
     runProcessStage(mesh, r, progress);

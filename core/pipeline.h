@@ -172,6 +172,8 @@ struct PipelineResult {
   int repairRounds = 0;             ///< rounds that took flipped faces out of failing parts' sets
   int64_t repairedEntries = 0;      ///< set entries taken out by them
   int64_t repairMovedFaces = 0;     ///< faces moved off forbidden seams before the continued searches
+  std::string repairNote;           ///< why the repair stopped with parts still to repair, when the search found
+                                    ///< no labeling on the reduced sets (empty otherwise)
   int removableRounds = 0;          ///< --require-removable: rounds that barred directions (requireRemovableMold),
                                     ///< also when they failed and the result before them was kept
 };

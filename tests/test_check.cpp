@@ -203,6 +203,37 @@ TEST(CheckC2, TwoStackedSquaresOverlapInTwoPairs) {
   EXPECT_TRUE(checkC2(test::makeHemisphere(), Vec3::UnitZ()).ok);
 }
 
+// Two faces of fandisk's flat side x = 0.0026, with a direction that lies in
+// that plane but for a rounding residue of 1.5e-17 in x (a sampled direction,
+// cos(pi/2)): both faces pass C1 (d.n = 1.5e-17 |n|), and their projections
+// are slivers ~1e-17 wide whose orientation and overlap are rounding noise.
+// Within C1's round-off tolerance a face is vertical: zero projected area,
+// so it overlaps nothing (the same rule as a face seen exactly edge-on).
+TEST(CheckC2, FacesVerticalUpToRoundOffOverlapNothing) {
+  TriMesh side;
+  const double x = 0.002599999999999991;
+  side.V = {{x, 0.08384999999999998, 0.399},  {x, 0.10285, 0.39769999999999994},
+            {x, 0.08555000000000001, 0.42107000000000006}, {x, 0.12174999999999997, 0.39670000000000005},
+            {x, 0.12314999999999998, 0.41874999999999996}, {x, 0.10435, 0.41984}};
+  side.F = {{0, 1, 2}, {3, 4, 5}};
+  const Vec3 d(1.5085084659233228e-17, 0.12317906411657673, 0.9923844608635125);
+  EXPECT_TRUE(checkC1(side, d).ok);
+  const CheckItem c2 = checkC2(side, d);
+  EXPECT_TRUE(c2.ok) << c2.detail;
+  // Tilted out of the plane by more than the tolerance, the same two faces
+  // are tested as usual (they are disjoint).
+  EXPECT_TRUE(checkC2(side, Vec3(1e-6, 0.12317906411657673, 0.9923844608635125)).ok);
+  // A vertical face does not hide a real overlap between two others.
+  TriMesh lower = makeRectangle(1, 1, 0), upper = shifted(lower, {0, 0, 1});
+  TriMesh withWall = merged(lower, upper);
+  withWall.V.push_back({0.5, 0.5, 0});
+  withWall.V.push_back({0.5, 0.6, 1});
+  withWall.V.push_back({0.5, 0.5, 1});
+  withWall.F.push_back({static_cast<int>(withWall.V.size()) - 3, static_cast<int>(withWall.V.size()) - 2,
+                        static_cast<int>(withWall.V.size()) - 1});
+  EXPECT_EQ(checkC2(withWall, Vec3::UnitZ()).violations, 2);
+}
+
 // ---------------------------------------------------------------- C3
 
 // Two flat faces sharing the edge x in [0, 1] on the x axis: f (part 0, y < 0)

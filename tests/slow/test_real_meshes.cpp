@@ -113,6 +113,63 @@ INSTANTIATE_TEST_SUITE_P(Shared, RealMesh,
                            return name;
                          });
 
+// Meshes from Debian's libcgal-demo data that no parameter was tuned on
+// (issue 2: "on meshes none of us has tried"): each run passes the check.
+// fandisk is a CAD model whose flat sides contain sampled directions up to a
+// rounding residue (CheckC2.FacesVerticalUpToRoundOffOverlapNothing). About
+// 30 s on 2 cores.
+class CgalDemoMesh : public testing::TestWithParam<const char*> {};
+
+TEST_P(CgalDemoMesh, SegmentedPartsPassTheCheck) {
+  const auto path = test::cgalDemoMesh(GetParam());
+  if (!path) GTEST_SKIP() << GetParam() << ": /usr/share/doc/libcgal-dev/data.tar.gz (libcgal-demo) not present";
+  const std::string out = test::scratchDir(std::string("cgal_demo_") + fs::path(GetParam()).stem().string()) + "/out";
+  std::string log;
+  const int rc = test::runCommand(test::partingExecutable() + " segment '" + *path + "' -o '" + out +
+                                      "' --directions 200 --restarts 2 --process surface --quiet",
+                                  &log);
+  ASSERT_EQ(rc, 0) << log;
+  std::string checkOut;
+  EXPECT_EQ(test::runCommand(test::partingExecutable() + " check '" + *path + "' '" + out + "'", &checkOut), 0)
+      << checkOut;
+  nlohmann::json result;
+  std::ifstream(out + "/result.json") >> result;
+  const nlohmann::json& totals = result.at("totals");
+  std::printf("%s: %d parts along %d directions (%d small parts joined), Hausdorff %.4f\n", GetParam(),
+              totals.at("parts").get<int>(), totals.at("labels_used").get<int>(),
+              totals.at("small_parts_absorbed").get<int>(), totals.at("hausdorff").get<double>());
+  EXPECT_LE(totals.at("hausdorff").get<double>(), 0.05);
+}
+
+INSTANTIATE_TEST_SUITE_P(Debian, CgalDemoMesh,
+                         testing::Values("lion.off", "dino.off", "bull.off", "mannequin-devil.off",
+                                         "ChineseDragon-10kv.off", "elephant.off", "cow.off", "fandisk.off"),
+                         [](const testing::TestParamInfo<const char*>& info) {
+                           std::string name = fs::path(info.param).stem().string();
+                           std::replace(name.begin(), name.end(), '-', '_');
+                           return name;
+                         });
+
+// The two of that data parting cannot segment say so in one line and write nothing.
+TEST(CgalDemoMeshRefused, PigIsNonManifoldAndManHasKnifeEdges) {
+  const auto pig = test::cgalDemoMesh("pig.stl"), man = test::cgalDemoMesh("man.off");
+  if (!pig || !man) GTEST_SKIP() << "libcgal-demo's data.tar.gz not present";
+  const std::string dir = test::scratchDir("cgal_demo_refused");
+  std::string log;
+  EXPECT_EQ(test::runCommand(test::partingExecutable() + " segment '" + *pig + "' -o '" + dir + "/pig' -q", &log), 2);
+  EXPECT_NE(log.find("pig.stl: 421 non-manifold vertices"), std::string::npos) << log;
+  EXPECT_FALSE(fs::exists(dir + "/pig"));
+  // 64 edges whose faces face opposite ways: at gamma 0.01 no labeling without
+  // forbidden seams is found, and the message says it is the mesh, not a constraint.
+  EXPECT_EQ(test::runCommand(test::partingExecutable() + " segment '" + *man + "' -o '" + dir +
+                                 "/man' -q --directions 200 --restarts 2 --gamma 0.01 --process surface",
+                             &log),
+            1);
+  EXPECT_NE(log.find("man.off: the search found no labeling without forbidden seams"), std::string::npos) << log;
+  EXPECT_EQ(log.find("relax the no-seam"), std::string::npos) << log;
+  EXPECT_FALSE(fs::exists(dir + "/man"));
+}
+
 // Fertility's segmentation leaves parts of 1-11 faces where three labels meet
 // (33 parts at 200 directions, 2 restarts); after deformation they join a
 // neighbour (absorbSmallParts) and the result still passes the check, as
