@@ -658,8 +658,10 @@ PipelineResult runPipeline(const PreparedMesh& mesh, const UserConstraints& cons
                                 describeFaces(mesh, faces) + "); run without --shell, or with more --directions",
                             faces);
     }
-    const bool painted = std::any_of(constraints.noSeam.begin(), constraints.noSeam.end(), [](uint8_t c) { return c; }) ||
-                         std::any_of(constraints.noDeform.begin(), constraints.noDeform.end(), [](uint8_t c) { return c; });
+    const auto any = [](const std::vector<uint8_t>& mask) {
+      return std::any_of(mask.begin(), mask.end(), [](uint8_t c) { return c != 0; });
+    };
+    const bool painted = any(constraints.noSeam) || any(constraints.noDeform);
     if (!painted && !options.buildVolume)
       // Nothing the user asked for: the sets themselves admit no labeling
       // (faces flipped or occluded in every set that holds them, Eq. 7).

@@ -138,6 +138,10 @@ DeformedResult deformAndRemesh(const PreparedMesh& mesh, const std::vector<Candi
 /// labeling it was made from, with absorbed small parts relabelled).
 std::vector<int> partLabels(const DeformedResult& d);
 
+/// How far from its input a part that absorbed a small part may end, as a
+/// fraction of the bounding-box diagonal, unless its parts were farther before.
+inline constexpr double kSmallPartDeviation = 0.005;
+
 /// Small parts joined to a neighbour (core/small_parts.h). `base` is
 /// deformAndRemesh's result for `labels`. Each part with at most
 /// options.smallPartShare of the surface is offered to a neighbour; the offers
@@ -147,10 +151,9 @@ std::vector<int> partLabels(const DeformedResult& d);
 /// no farther from its input than kSmallPartDeviation or than its own parts
 /// were before (never beyond options.maxPartDeviation). A refused part is
 /// offered to its next neighbour in the next attempt (three at most, each one
-/// deformation of the whole labeling, and a last one when some were refused). Returns `base` when no
-/// offer is kept, for --process print (undeformedParts merges there) and
-/// with --shell (a joined part's seams would need Eq. 4 afresh).
-inline constexpr double kSmallPartDeviation = 0.005;
+/// deformation of the whole labeling, and a last one when some were refused).
+/// Returns `base` when no offer is kept, for --process print (undeformedParts
+/// merges there) and with --shell (a joined part's seams would need Eq. 4 afresh).
 DeformedResult absorbSmallParts(const PreparedMesh& mesh, const std::vector<CandidateSet>& sets,
                                 const std::vector<int>& labels, const UserConstraints& constraints,
                                 const PipelineOptions& options, DeformedResult base, const Progress& progress = {},
