@@ -8,7 +8,6 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <set>
 
 namespace parting::app {
 
@@ -19,10 +18,8 @@ LoadedMesh defaultModel() { return loadedFromMemory(makeDefaultModel(), "(built-
 void printSummary(const PipelineResult& result, const CheckReport& report, const std::string& outDir) {
   const DeformedResult& d = result.deformed;
   const Energy& e = result.segmentation.energy;
-  std::set<int> labels;
-  for (const Part& p : d.parts) labels.insert(p.label);
-  std::fprintf(stderr, "parting: %zu parts along %zu directions; seam length %.4g, energy %.6g (unit cube)\n",
-               d.parts.size(), labels.size(), e.seam, e.finite());
+  std::fprintf(stderr, "parting: %zu parts along %d directions; seam length %.4g, energy %.6g (unit cube)\n",
+               d.parts.size(), labelsUsed(d), e.seam, e.finite());
   if (d.absorbedParts > 0)
     std::fprintf(stderr, "parting: %d small part%s (%d faces) joined a neighbour after deformation (--small-parts)\n",
                  d.absorbedParts, d.absorbedParts == 1 ? "" : "s", d.absorbedFaces);

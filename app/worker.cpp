@@ -60,6 +60,7 @@ struct OptimizationWorker::State {
   std::shared_ptr<const DeformedDisplay> deformedDisplay;
   std::vector<int> deformedLabels;  ///< the labeling `deformed` was made from
   PipelineOptions deformedWith;     ///< and the options (deformationDiffers)
+  std::vector<int> deformedPartLabels;  ///< partLabels(*deformed) when small parts joined, else empty
   bool randomLabeling = false;  ///< the solver's labeling is a random start, not yet through one expansion cycle
   bool needPieces = false;   ///< make the pieces of the current deformation
   bool wantPieces = false;   ///< the user asked for pieces: remake them after every deformation
@@ -248,9 +249,8 @@ void OptimizationWorker::loop() {
       // a stage, a failed expansion) show the labeling of the last one.
       // Once deformed, the parts are those of the deformation: small parts
       // may have joined a neighbour there (absorbSmallParts), as in export.
-      const bool absorbed = s.deformed && s.deformed->absorbedParts > 0 && s.deformedLabels == snap->labels;
-      std::vector<int> shown = absorbed ? partLabels(*s.deformed) : std::vector<int>{};
-      const std::vector<int>& labels = absorbed ? shown : snap->labels;
+      const bool absorbed = !s.deformedPartLabels.empty() && s.deformedLabels == snap->labels;
+      const std::vector<int>& labels = absorbed ? s.deformedPartLabels : snap->labels;
       const bool same = s.shownParts && s.shownLabels == labels && s.shownDirections == snap->labelDirections;
       if (!same) {
         s.shownParts = std::make_shared<const DisplayParts>(computeDisplayParts(
@@ -293,6 +293,7 @@ void OptimizationWorker::loop() {
       s.setDirections.reset();
       s.solver.reset();
       s.deformed.reset();
+      s.deformedPartLabels.clear();
       s.deformedDisplay.reset();
       s.pieces.reset();
       s.needPieces = s.wantPieces = s.piecesStale = false;
@@ -491,6 +492,7 @@ void OptimizationWorker::loop() {
     });
     s.deformedLabels = std::move(labels);
     s.deformedWith = s.options;
+    s.deformedPartLabels = s.deformed->absorbedParts > 0 ? partLabels(*s.deformed) : std::vector<int>{};
     s.deformedDisplay = std::make_shared<const DeformedDisplay>(makeDeformedDisplay(*s.deformed, minFacing(s.options)));
     s.needDeform = s.deformAsked = false;
     s.stage = s.converged ? "converged" : "idle";

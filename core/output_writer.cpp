@@ -14,7 +14,6 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
-#include <set>
 #include <sstream>
 #include <unistd.h>
 
@@ -118,10 +117,8 @@ json totalsJson(const PreparedMesh& mesh, const PipelineResult& r, double hausdo
     maxDisp = std::max(maxDisp, v.norm());
   }
   meanDisp /= std::max<size_t>(1, d.vertexDisplacement.size());
-  std::set<int> labels;  // of the parts: an absorbed small part may have been its label's only use
-  for (const Part& p : d.parts) labels.insert(p.label);
   return {{"parts", d.parts.size()},
-          {"labels_used", labels.size()},
+          {"labels_used", labelsUsed(d)},
           {"candidate_sets", r.sets.size()},
           {"directions_sampled", r.directions.size()},
           {"seam_length", seamLength(mesh, d.facePart)},

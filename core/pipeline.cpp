@@ -64,19 +64,31 @@ std::vector<uint8_t> frozenFaces(const MeshTopology& topo, const std::vector<int
   return frozen;
 }
 
-// The faces of each part of a mesh with a per-face part, as separate meshes.
+// The faces of each part of a mesh with a per-face part, as separate meshes,
+// each laid out as extractPartMesh lays it out (faces in mesh order, vertices
+// in order of first use, each once), in O(#F + #V) for all parts together.
 std::vector<TriMesh> splitByPart(const TriMesh& m, const std::vector<int>& facePart, int numParts) {
+  // Faces grouped by part (counting sort, mesh order kept within a part), so
+  // one part's vertex indices are all assigned before the next part's.
+  std::vector<int> start(numParts + 1, 0);
+  for (const int p : facePart) ++start[p + 1];
+  for (int p = 0; p < numParts; ++p) start[p + 1] += start[p];
+  std::vector<int> order(facePart.size()), fill(start.begin(), start.end() - 1);
+  for (int f = 0; f < m.numFaces(); ++f) order[fill[facePart[f]]++] = f;
   std::vector<TriMesh> parts(numParts);
   std::vector<int> index(m.V.size(), -1), owner(m.V.size(), -1);
-  for (int f = 0; f < m.numFaces(); ++f) {
-    TriMesh& part = parts[facePart[f]];
-    Face t;
-    for (int k = 0; k < 3; ++k) {
-      const int v = m.F[f][k];
-      if (owner[v] != facePart[f]) owner[v] = facePart[f], index[v] = part.numVertices(), part.V.push_back(m.V[v]);
-      t[k] = index[v];
+  for (int p = 0; p < numParts; ++p) {
+    TriMesh& part = parts[p];
+    for (int i = start[p]; i < start[p + 1]; ++i) {
+      const int f = order[i];
+      Face t;
+      for (int k = 0; k < 3; ++k) {
+        const int v = m.F[f][k];
+        if (owner[v] != p) owner[v] = p, index[v] = part.numVertices(), part.V.push_back(m.V[v]);
+        t[k] = index[v];
+      }
+      part.F.push_back(t);
     }
-    part.F.push_back(t);
   }
   return parts;
 }
@@ -371,6 +383,13 @@ DeformedResult deformAndRemesh(const PreparedMesh& mesh, const std::vector<Candi
   return out;
 }
 
+int labelsUsed(const DeformedResult& d) {
+  std::vector<int> labels;
+  for (const Part& p : d.parts) labels.push_back(p.label);
+  std::sort(labels.begin(), labels.end());
+  return static_cast<int>(std::unique(labels.begin(), labels.end()) - labels.begin());
+}
+
 std::vector<int> partLabels(const DeformedResult& d) {
   std::vector<int> labels(d.facePart.size());
   for (size_t f = 0; f < labels.size(); ++f) labels[f] = d.parts[d.facePart[f]].label;
@@ -384,8 +403,8 @@ namespace {
 // and a deviation bound that absorbing cannot loosen beyond
 // kSmallPartDeviation.
 bool absorbingPartPasses(const PreparedMesh& mesh, const DeformedResult& base, const DeformedResult& d,
-                         const std::vector<int>& labels, int np,
-                         const PipelineOptions& options, double diagonal) {
+                         const TriMesh& part, const std::vector<int>& labels, int np, const PipelineOptions& options,
+                         double diagonal) {
   if (std::binary_search(d.failedParts.begin(), d.failedParts.end(), np)) return false;
   double before = 0.0;
   for (const int f : d.parts[np].faces) before = std::max(before, base.partDeviation[base.facePart[f]]);
@@ -398,7 +417,6 @@ bool absorbingPartPasses(const PreparedMesh& mesh, const DeformedResult& base, c
     for (const int v : mesh.unit.F[f])
       if (d.vertexDisplacement[v].norm() > bound * diagonal) return false;
   }
-  const TriMesh part = extractPartMesh(d.deformed, d.deformedFacePart, np);  // as part_NN.obj has it
   const Vec3& dir = d.parts[np].direction;
   if (!checkC1(part, dir).ok || !checkC2(part, dir).ok || !checkConnected(part).ok) return false;
   return !options.buildVolume || checkC4(part, dir, *options.buildVolume).ok;
@@ -417,11 +435,13 @@ DeformedResult absorbSmallParts(const PreparedMesh& mesh, const std::vector<Cand
   // The offered parts' faces, joined, deformed and judged; the parts that hold them.
   const auto judge = [&](const std::vector<Absorption>& offers, DeformedResult& d) {
     d = deformAndRemesh(mesh, sets, applyAbsorptions(labels, base.parts, offers), constraints, options, progress);
+    // The emitted parts as part_NN.obj has them.
+    const std::vector<TriMesh> emitted = splitByPart(d.deformed, d.deformedFacePart, static_cast<int>(d.parts.size()));
     std::vector<int> verdict(d.parts.size(), -1);  // -1 not judged yet
     std::vector<char> ok(offers.size());
     for (size_t i = 0; i < offers.size(); ++i) {
       const int np = d.facePart[base.parts[offers[i].part].faces.front()];
-      if (verdict[np] < 0) verdict[np] = absorbingPartPasses(mesh, base, d, labels, np, options, diagonal);
+      if (verdict[np] < 0) verdict[np] = absorbingPartPasses(mesh, base, d, emitted[np], labels, np, options, diagonal);
       ok[i] = verdict[np];
     }
     return ok;
@@ -658,11 +678,7 @@ PipelineResult runPipeline(const PreparedMesh& mesh, const UserConstraints& cons
                                 describeFaces(mesh, faces) + "); run without --shell, or with more --directions",
                             faces);
     }
-    const auto any = [](const std::vector<uint8_t>& mask) {
-      return std::any_of(mask.begin(), mask.end(), [](uint8_t c) { return c != 0; });
-    };
-    const bool painted = any(constraints.noSeam) || any(constraints.noDeform);
-    if (!painted && !options.buildVolume)
+    if (constraints.empty() && !options.buildVolume)
       // Nothing the user asked for: the sets themselves admit no labeling
       // (faces flipped or occluded in every set that holds them, Eq. 7).
       throw InfeasibleError("the search found no labeling without forbidden seams in the candidate sets: " + count +

@@ -134,6 +134,10 @@ DeformedResult deformAndRemesh(const PreparedMesh& mesh, const std::vector<Candi
                                const PipelineOptions& options, const Progress& progress = {},
                                StageTimes* times = nullptr);
 
+/// Distinct labels (directions) of the parts of `d`: an absorbed small part may
+/// have been its label's only use.
+int labelsUsed(const DeformedResult& d);
+
 /// Per face of the prepared mesh, the label of its part in `d` (the
 /// labeling it was made from, with absorbed small parts relabelled).
 std::vector<int> partLabels(const DeformedResult& d);
