@@ -2,9 +2,12 @@
 
 #include <algorithm>
 
+#include "core/check.h"
 #include "core/default_model.h"
+#include "core/parts.h"
 
 #include <Eigen/Geometry>
+#include <gtest/gtest.h>
 
 #include <cmath>
 #include <cstdio>
@@ -34,6 +37,28 @@ std::optional<std::string> cgalDemoMesh(const std::string& name) {
   const std::string cmd = "tar -xzf " + archive + " -C '" + dir.string() + "' 'data/meshes/" + name + "' 2>/dev/null";
   if (std::system(cmd.c_str()) != 0 || !fs::exists(file)) return std::nullopt;
   return file.string();
+}
+
+std::vector<TriMesh> emittedParts(const DeformedResult& d) {
+  std::vector<TriMesh> parts;
+  for (int id = 0; id < static_cast<int>(d.parts.size()); ++id)
+    parts.push_back(extractPartMesh(d.deformed, d.deformedFacePart, id));
+  return parts;
+}
+
+void expectHeightFields(const DeformedResult& d, bool shell) {
+  const std::vector<TriMesh> parts = emittedParts(d);
+  std::vector<Vec3> directions;
+  for (size_t p = 0; p < parts.size(); ++p) {
+    const Vec3& dir = d.parts[p].direction;
+    directions.push_back(dir);
+    EXPECT_TRUE(checkC1(parts[p], dir).ok) << "part " << p << ": " << checkC1(parts[p], dir).detail;
+    EXPECT_TRUE(checkC2(parts[p], dir).ok) << "part " << p << ": " << checkC2(parts[p], dir).detail;
+    EXPECT_TRUE(checkConnected(parts[p]).ok) << "part " << p;
+  }
+  if (shell)
+    for (const CheckItem& item : checkC3(parts, directions)) EXPECT_TRUE(item.ok) << item.detail;
+  EXPECT_TRUE(d.failures.empty());
 }
 
 std::string scratchDir(const std::string& testName) {

@@ -4,6 +4,7 @@
 
 #include "core/mesh.h"
 #include "core/mesh_topology.h"
+#include "core/pipeline.h"
 
 #include <optional>
 #include <string>
@@ -21,6 +22,13 @@ std::string scratchDir(const std::string& testName);
 std::string partingExecutable();
 /// Runs a shell command, returns its exit status; stdout+stderr go to *output if given.
 int runCommand(const std::string& command, std::string* output = nullptr);
+
+/// The emitted parts of a result as part_NN.obj has them (extractPartMesh).
+std::vector<TriMesh> emittedParts(const DeformedResult& d);
+/// GoogleTest expectations that every emitted part is a height field along its
+/// direction ((C1), (C2), edge-connected; with `shell` (C3) on every seam) and
+/// that no constraint failure is reported.
+void expectHeightFields(const DeformedResult& d, bool shell = false);
 
 /// UV sphere of radius r centred at the origin (outward normals, closed).
 TriMesh makeSphere(int rings = 16, int segments = 32, double r = 1.0);

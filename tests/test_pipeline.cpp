@@ -24,7 +24,7 @@ PipelineOptions fastOptions() {
   return o;
 }
 
-// Every part of a result, as in-memory meshes, with its direction.
+// Every part of a result, as in-memory meshes (part_NN.obj's layout), with its direction.
 struct PartMeshes {
   std::vector<TriMesh> meshes;
   std::vector<Vec3> directions;
@@ -32,40 +32,12 @@ struct PartMeshes {
 
 PartMeshes partMeshes(const PipelineResult& r) {
   PartMeshes out;
-  const DeformedResult& d = r.deformed;
-  for (size_t p = 0; p < d.parts.size(); ++p) {
-    TriMesh m;
-    std::vector<int> remap(d.deformed.V.size(), -1);
-    for (int f = 0; f < d.deformed.numFaces(); ++f) {
-      if (d.deformedFacePart[f] != static_cast<int>(p)) continue;
-      Face t;
-      for (int k = 0; k < 3; ++k) {
-        int& r2 = remap[d.deformed.F[f][k]];
-        if (r2 < 0) {
-          r2 = m.numVertices();
-          m.V.push_back(d.deformed.V[d.deformed.F[f][k]]);
-        }
-        t[k] = r2;
-      }
-      m.F.push_back(t);
-    }
-    out.meshes.push_back(std::move(m));
-    out.directions.push_back(d.parts[p].direction);
-  }
+  out.meshes = test::emittedParts(r.deformed);
+  for (const Part& p : r.deformed.parts) out.directions.push_back(p.direction);
   return out;
 }
 
-void expectHeightFields(const PipelineResult& r, bool shell) {
-  const PartMeshes parts = partMeshes(r);
-  for (size_t p = 0; p < parts.meshes.size(); ++p) {
-    EXPECT_TRUE(checkC1(parts.meshes[p], parts.directions[p]).ok) << "part " << p << ": " << checkC1(parts.meshes[p], parts.directions[p]).detail;
-    EXPECT_TRUE(checkC2(parts.meshes[p], parts.directions[p]).ok) << "part " << p << ": " << checkC2(parts.meshes[p], parts.directions[p]).detail;
-    EXPECT_TRUE(checkConnected(parts.meshes[p]).ok) << "part " << p;
-  }
-  if (shell)
-    for (const CheckItem& item : checkC3(parts.meshes, parts.directions)) EXPECT_TRUE(item.ok) << item.detail;
-  EXPECT_TRUE(r.deformed.failures.empty());
-}
+void expectHeightFields(const PipelineResult& r, bool shell) { test::expectHeightFields(r.deformed, shell); }
 
 PipelineResult run(const TriMesh& mesh, const PipelineOptions& o) {
   const PreparedMesh prepared = prepareMesh(asLoaded(mesh));

@@ -56,16 +56,6 @@ std::vector<Absorption> propose(const BandedSphere& s, const Parts& p, double sh
                             refused, skip, SmallPartOptions{share});
 }
 
-void expectHeightFields(const DeformedResult& d) {
-  EXPECT_TRUE(d.failures.empty());
-  for (int id = 0; id < static_cast<int>(d.parts.size()); ++id) {
-    const TriMesh part = extractPartMesh(d.deformed, d.deformedFacePart, id);
-    EXPECT_TRUE(checkC1(part, d.parts[id].direction).ok) << "part " << id;
-    EXPECT_TRUE(checkC2(part, d.parts[id].direction).ok) << "part " << id;
-    EXPECT_TRUE(checkConnected(part).ok) << "part " << id;
-  }
-}
-
 }  // namespace
 
 TEST(SmallParts, TheBandIsOfferedToTheNeighbourItFaces) {
@@ -136,7 +126,7 @@ TEST(SmallParts, AbsorbedWhereTheResultPassesTheChecks) {
   EXPECT_EQ(d.absorbedParts, 1);
   EXPECT_EQ(d.absorbedFaces, s.bandFaces());
   for (const Part& part : d.parts) EXPECT_NE(part.label, 2);
-  expectHeightFields(d);
+  test::expectHeightFields(d);
   EXPECT_EQ(d.violatingBefore, 0);  // the band faces -z: nothing to deform
 
   // Off, or for --shell: the parts as segmented.
@@ -159,5 +149,5 @@ TEST(SmallParts, RefusedWhereTheJoinedPartWouldMoveTooFar) {
   EXPECT_EQ(d.parts.size(), 3u);
   EXPECT_EQ(d.absorbedParts, 0);
   EXPECT_EQ(d.facePart, base.facePart);
-  expectHeightFields(d);
+  test::expectHeightFields(d);
 }
