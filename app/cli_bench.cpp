@@ -185,23 +185,22 @@ int runBench(const BenchArgs& args) {
     PreparedMesh mesh;
     rows.push_back(measure("prepare (unit cube, topology)", 1, [&] { mesh = prepareMesh(loaded); }));
 
-    std::vector<Vec3> dirs;
-    rows.push_back(measure("directions (+ refinement)", args.repeats, [&] { dirs = computeDirections(mesh, o); }));
-    rows.back().work = std::to_string(dirs.size()) + " directions";
-
+    // Directions, refinement and sets in one row: the refinement scores each
+    // sampled direction by the sets built for it (computeFrontSets).
     std::vector<CandidateSet> sets;
-    rows.push_back(measure("candidate sets + gamma", args.repeats, [&] {
-      FaceSetOptions fopt;
-      fopt.gamma = o.gamma;
-      sets = buildCandidateSets(mesh.unit, mesh.topology, dirs, fopt);
+    size_t directions = 0;
+    rows.push_back(measure("directions + refinement + sets + gamma", args.repeats, [&] {
+      Candidates c = computeFrontSets(mesh, o);
+      directions = c.directions.size();
+      sets = std::move(c.sets);
     }));
     int64_t entries = 0, flipped = 0;
     for (const CandidateSet& s : sets) {
       entries += s.faces.size();
       for (uint8_t f : s.flags) flipped += (f & kFlipped) != 0;
     }
-    rows.back().work = std::to_string(sets.size()) + " sets, " + std::to_string(entries) + " entries, " +
-                       std::to_string(flipped) + " absorbed flipped";
+    rows.back().work = std::to_string(directions) + " directions, " + std::to_string(sets.size()) + " sets, " +
+                       std::to_string(entries) + " entries, " + std::to_string(flipped) + " absorbed flipped";
 
     // Occlusion: ours on all sets; the reference (CGAL box_intersection_d + exact
     // tests, Sec 7) on an evenly spaced sample of sets, and ours on the same sample.

@@ -68,9 +68,8 @@ int runSegment(const SegmentArgs& args) {
     constraints = constraintsForPreparedMesh(mesh, constraints);
 
     if (!args.dumpMrfPath.empty()) {
-      const std::vector<Vec3> dirs = computeDirections(mesh, args.options, cli.progress());
-      const std::vector<CandidateSet> sets = computeCandidateSets(mesh, dirs, args.options, cli.progress());
-      writeMrf(args.dumpMrfPath, makeProblem(mesh, sets, constraints, args.options));
+      const Candidates candidates = computeCandidates(mesh, args.options, cli.progress());
+      writeMrf(args.dumpMrfPath, makeProblem(mesh, candidates.sets, constraints, args.options));
       cli.message("wrote segmentation problem to " + args.dumpMrfPath);
     }
 

@@ -379,10 +379,10 @@ void OptimizationWorker::loop() {
   };
 
   auto computeSets = [&] {
-    timed("directions", [&] { s.directions = computeDirections(*s.mesh, s.options, progress); });
     timed("candidate sets", [&] {
-      s.sets = std::make_shared<const std::vector<CandidateSet>>(
-          computeCandidateSets(*s.mesh, s.directions, s.options, progress));
+      Candidates c = computeCandidates(*s.mesh, s.options, progress);
+      s.directions = std::move(c.directions);
+      s.sets = std::make_shared<const std::vector<CandidateSet>>(std::move(c.sets));
     });
     auto directions = std::make_shared<std::vector<Vec3>>();
     for (const CandidateSet& c : *s.sets) directions->push_back(c.direction);

@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <limits>
 #include <numeric>
 #include <string>
 
@@ -104,19 +105,27 @@ int findRoot(std::vector<int>& parent, int x) {
 }
 
 // Union-find in face order rather than a BFS: sequential memory access, which
-// is what makes 600 directions x 400k faces cheap.
+// is what makes 600 directions x 400k faces cheap. Returns the largest front
+// component's area for d and, in *opposite, the largest back component's,
+// which is -d's score unless a face has d.n = 0 exactly (it faces both):
+// then *opposite is NaN.
 double largestComponentArea(const MeshTopology& topo, const std::vector<double>& areas,
-                            const std::vector<Vec3>& normals, const Vec3& d, ComponentScratch& s) {
+                            const std::vector<Vec3>& normals, const Vec3& d, ComponentScratch& s,
+                            double* opposite) {
   const int nf = static_cast<int>(areas.size());
   // A score, not a constraint: the plain sign of d.n is accurate enough here
-  // (buildCandidateSets decides (C1) exactly).
-  for (int f = 0; f < nf; ++f) s.front[f] = d.dot(normals[f]) >= 0.0;
+  // (buildCandidateSets decides (C1) exactly). (-d).n is exactly -(d.n).
+  bool tangent = false;
+  for (int f = 0; f < nf; ++f) {
+    const double dn = d.dot(normals[f]);
+    s.front[f] = dn >= 0.0;
+    tangent |= dn == 0.0;
+  }
   for (int f = 0; f < nf; ++f) {
     s.parent[f] = f;
-    if (!s.front[f]) continue;
     int root = f;
     for (int g : topo.faceNeighbors[f]) {
-      if (g < 0 || g > f || !s.front[g]) continue;
+      if (g < 0 || g > f || s.front[g] != s.front[f]) continue;
       const int r = findRoot(s.parent, g);
       if (r == root) continue;
       s.parent[std::max(r, root)] = std::min(r, root);
@@ -125,13 +134,14 @@ double largestComponentArea(const MeshTopology& topo, const std::vector<double>&
     s.parent[f] = root;
   }
   std::fill(s.area.begin(), s.area.end(), 0.0);
-  double best = 0.0;
-  for (int f = 0; f < nf; ++f)
-    if (s.front[f]) {
-      const int r = findRoot(s.parent, f);
-      s.area[r] += areas[f];
-      best = std::max(best, s.area[r]);
-    }
+  double best = 0.0, bestBack = 0.0;
+  for (int f = 0; f < nf; ++f) {
+    const int r = findRoot(s.parent, f);
+    s.area[r] += areas[f];
+    double& side = s.front[f] ? best : bestBack;
+    side = std::max(side, s.area[r]);
+  }
+  *opposite = tangent ? std::numeric_limits<double>::quiet_NaN() : bestBack;
   return best;
 }
 
@@ -152,16 +162,52 @@ std::vector<double> largestFrontComponentArea(const TriMesh& mesh, const MeshTop
     s.area.resize(nf);
     return s;
   });
+  // Antipodal pairs (sampleSymmetricDirections) share one pass.
+  const std::vector<int> opposite = oppositeDirections(dirs);
+  std::vector<int> jobs;
+  for (size_t i = 0; i < dirs.size(); ++i)
+    if (opposite[i] < 0 || opposite[i] > static_cast<int>(i)) jobs.push_back(static_cast<int>(i));
   std::atomic<int> done{0};
-  tbb::parallel_for(tbb::blocked_range<size_t>(0, dirs.size(), 1), [&](const tbb::blocked_range<size_t>& r) {
+  tbb::parallel_for(tbb::blocked_range<size_t>(0, jobs.size(), 1), [&](const tbb::blocked_range<size_t>& r) {
     ComponentScratch& s = scratch.local();
-    for (size_t i = r.begin(); i != r.end(); ++i) {
+    for (size_t k = r.begin(); k != r.end(); ++k) {
       progress.checkCancel();
-      score[i] = largestComponentArea(topo, areas, normals, dirs[i], s);
-      progress.report("direction scores", double(++done) / dirs.size());
+      const int i = jobs[k], j = opposite[i];
+      double back = 0.0;
+      score[i] = largestComponentArea(topo, areas, normals, dirs[i], s, &back);
+      if (j >= 0) score[j] = std::isnan(back) ? largestComponentArea(topo, areas, normals, dirs[j], s, &back) : back;
+      done += j >= 0 ? 2 : 1;
+      progress.report("direction scores", double(done) / dirs.size());
     }
   });
   return score;
+}
+
+// Sorting, not a quadratic search: --directions may be large.
+std::vector<int> oppositeDirections(const std::vector<Vec3>& unit) {
+  const int n = static_cast<int>(unit.size());
+  auto less = [](const Vec3& a, const Vec3& b) {
+    if (a.x() != b.x()) return a.x() < b.x();
+    if (a.y() != b.y()) return a.y() < b.y();
+    return a.z() < b.z();
+  };
+  std::vector<int> order;
+  for (int i = 0; i < n; ++i)
+    if (unit[i].allFinite()) order.push_back(i);
+  std::sort(order.begin(), order.end(), [&](int a, int b) { return less(unit[a], unit[b]) || (!less(unit[b], unit[a]) && a < b); });
+  std::vector<int> opposite(n, -1);
+  for (int i : order) {
+    if (opposite[i] >= 0) continue;
+    const Vec3 target = -unit[i];
+    auto it = std::lower_bound(order.begin(), order.end(), target, [&](int a, const Vec3& t) { return less(unit[a], t); });
+    for (; it != order.end() && !less(target, unit[*it]); ++it)
+      if (*it != i && opposite[*it] < 0) {
+        opposite[i] = *it;
+        opposite[*it] = i;
+        break;
+      }
+  }
+  return opposite;
 }
 
 std::vector<Vec3> sampleSymmetricDirections(int count) {

@@ -44,6 +44,12 @@ std::vector<double> largestFrontComponentArea(const TriMesh& mesh, const MeshTop
                                               const std::vector<double>& areas, const std::vector<Vec3>& normals,
                                               const std::vector<Vec3>& dirs, const Progress& progress = {});
 
+/// For each direction, the index of the one exactly opposite it (dirs[j] ==
+/// -dirs[i] coordinate by coordinate), if any, else -1; each direction is in
+/// at most one pair, non-finite ones in none. Front faces of -d are the back
+/// faces of d, so per-direction passes can share their work.
+std::vector<int> oppositeDirections(const std::vector<Vec3>& dirs);
+
 /// Antipodally symmetric near-uniform directions: a spherical Fibonacci lattice
 /// on the upper hemisphere, its mirror image -d, and the six axis directions
 /// (count + 6 in all, count rounded up to even). Mold pieces are pulled in

@@ -11,6 +11,8 @@
 //     ascending scan over the faces writes every set's sorted face list.
 #include "core/face_sets.h"
 
+#include "core/directions.h"
+
 #include <CGAL/MP_Float.h>
 #include <tbb/blocked_range.h>
 #include <tbb/enumerable_thread_specific.h>
@@ -69,6 +71,11 @@ bool satisfiesC1(const TriMesh& mesh, int f, const Vec3& d) {
   return exactOrientationSign(a, b, c, d) >= 0;
 }
 
+int FrontFaceTest::exactSign(int f, const Vec3& d) const {
+  const Face& t = mesh_->F[f];
+  return exactOrientationSign(mesh_->V[t[0]], mesh_->V[t[1]], mesh_->V[t[2]], d);
+}
+
 FrontFaceTest::FrontFaceTest(const TriMesh& mesh) : mesh_(&mesh) {
   const int nf = mesh.numFaces();
   areaVector_.resize(nf);
@@ -96,8 +103,10 @@ struct Scratch {
   std::vector<uint8_t> nodeFront;
   std::vector<double> weight;     // unsigned projected area sum A_f |n_f.d| (Sec 4.1)
   std::vector<double> area;       // surface area
+  std::vector<double> scoreArea;  // the same, summed face by face in face order (see labelNodes)
   std::vector<int> faceCount;
   std::vector<double> minDot;     // smallest d.n over the node's faces (front nodes)
+  std::vector<double> maxDot;     // largest d.n over the node's faces (minus -d's smallest: setsForOpposite)
   std::vector<int> setOf;         // front node -> set index within the direction, else -1
   // node graph (CSR)
   std::vector<std::array<int, 2>> crossings;
@@ -122,14 +131,17 @@ struct SetMeta {
 struct DirectionSets {
   std::vector<CandidateSet> sets;
   std::vector<SetMeta> meta;
+  double largestFront = 0.0;  // area of the largest front component (Sec 4.3's score)
 };
 
 int addNode(Scratch& s, bool front) {
   s.nodeFront.push_back(front);
   s.weight.push_back(0.0);
   s.area.push_back(0.0);
+  s.scoreArea.push_back(0.0);
   s.faceCount.push_back(0);
   s.minDot.push_back(std::numeric_limits<double>::infinity());
+  s.maxDot.push_back(-std::numeric_limits<double>::infinity());
   return static_cast<int>(s.nodeFront.size()) - 1;
 }
 
@@ -138,19 +150,29 @@ int findRoot(std::vector<int>& parent, int x) {
   return x;
 }
 
+// Step 0: (C1) per face, exactly. Returns true if some face is tangent to d
+// (exact sign 0): it faces both d and -d, so -d's front faces are not d's
+// back faces (setsForOpposite does not apply).
+bool classifyFaces(const FrontFaceTest& test, const Vec3& d, Scratch& s) {
+  const int nf = static_cast<int>(s.front.size());
+  bool tangent = false;
+  for (int f = 0; f < nf; ++f) {
+    const int sign = test.sign(f, d);
+    tangent |= sign == 0;
+    s.front[f] = sign >= 0;
+    s.proj[f] = 0.5 * d.dot(test.areaVector(f));  // A_f (n_f . d)
+  }
+  return tangent;
+}
+
 // Step 1: components of front faces and of back faces together, by union-find
 // over the edges in index order (sequential memory access; a BFS over 400k
 // faces spends its time in cache misses). Linking to the smaller root keeps
 // each root the smallest face of its component, so node ids follow smallest
 // faces. Edges between a front and a back face are kept for step 2.
-void labelNodes(const MeshTopology& topo, const FrontFaceTest& test, const std::vector<double>& areas,
-                const Vec3& d, Scratch& s) {
+void labelNodes(const MeshTopology& topo, const std::vector<double>& areas, Scratch& s) {
   const int nf = static_cast<int>(areas.size());
-  for (int f = 0; f < nf; ++f) {
-    s.front[f] = test(f, d);
-    s.proj[f] = 0.5 * d.dot(test.areaVector(f));  // A_f (n_f . d)
-    s.node[f] = f;                                // union-find parent
-  }
+  for (int f = 0; f < nf; ++f) s.node[f] = f;  // union-find parent
   s.crossings.clear();
   for (int f = 0; f < nf; ++f) {
     int root = f;  // f is still a singleton: only faces after it link to it
@@ -168,19 +190,22 @@ void labelNodes(const MeshTopology& topo, const FrontFaceTest& test, const std::
     }
     s.node[f] = root;  // keeps later finds through f short
   }
-  s.nodeFront.clear(), s.weight.clear(), s.area.clear(), s.faceCount.clear(), s.minDot.clear();
+  s.nodeFront.clear(), s.weight.clear(), s.area.clear(), s.faceCount.clear(), s.minDot.clear(), s.maxDot.clear();
+  s.scoreArea.clear();
   for (int f = 0; f < nf; ++f) s.node[f] = findRoot(s.node, f);
   // Now node[f] is f's root r <= f; a root's entry is replaced by its node id
   // when the scan reaches it, before any later face of its component reads it.
   // Node sums are accumulated over runs of consecutive faces of one node (the
   // common case), which keeps the loop out of store-to-load chains.
+  constexpr double kInf = std::numeric_limits<double>::infinity();
   int cur = -1, count = 0;
-  double weight = 0.0, area = 0.0, minDot = std::numeric_limits<double>::infinity();
+  double weight = 0.0, area = 0.0, minDot = kInf, maxDot = -kInf;
   auto flush = [&] {
     if (cur < 0) return;
     s.weight[cur] += weight, s.area[cur] += area, s.faceCount[cur] += count;
     s.minDot[cur] = std::min(s.minDot[cur], minDot);
-    weight = area = 0.0, count = 0, minDot = std::numeric_limits<double>::infinity();
+    s.maxDot[cur] = std::max(s.maxDot[cur], maxDot);
+    weight = area = 0.0, count = 0, minDot = kInf, maxDot = -kInf;
   };
   for (int f = 0; f < nf; ++f) {
     const int r = s.node[f];
@@ -189,8 +214,16 @@ void labelNodes(const MeshTopology& topo, const FrontFaceTest& test, const std::
     if (v != cur) flush(), cur = v;
     weight += std::abs(s.proj[f]);
     area += areas[f];
+    // Sec 4.3's score compares these areas between directions, and on a
+    // symmetric mesh nearly equal ones decide which direction is a local
+    // maximum: summed face by face like largestFrontComponentArea (the runs
+    // above round differently), the refined directions are the same.
+    s.scoreArea[v] += areas[f];
     ++count;
-    if (s.front[f] && areas[f] > 0.0) minDot = std::min(minDot, s.proj[f] / areas[f]);
+    if (areas[f] > 0.0) {  // a node's faces all face one way: its d.n range serves d and -d
+      minDot = std::min(minDot, s.proj[f] / areas[f]);
+      maxDot = std::max(maxDot, s.proj[f] / areas[f]);
+    }
   }
   flush();
 }
@@ -313,6 +346,7 @@ DirectionSets emitSets(const Vec3& d, Scratch& s) {
     out.sets[i].direction = d;
     out.sets[i].area = s.area[v];
     out.meta[i].minDot = s.minDot[v];
+    out.largestFront = std::max(out.largestFront, s.scoreArea[v]);
   }
   for (int v = 0; v < nodes; ++v)
     for (int k = s.absorberStart[v]; k < s.absorberStart[v + 1]; ++k) {
@@ -346,19 +380,43 @@ DirectionSets emitSets(const Vec3& d, Scratch& s) {
   return out;
 }
 
-DirectionSets setsForDirection(const MeshTopology& topo, const FrontFaceTest& test, const std::vector<double>& areas,
-                               const Vec3& d, double gamma, Scratch& s) {
-  labelNodes(topo, test, areas, d, s);
+// Steps 4a-c on the node graph in `s`: every front node is a set.
+DirectionSets setsOfNodes(const Vec3& d, double gamma, Scratch& s) {
   const int nodes = static_cast<int>(s.nodeFront.size());
   s.setOf.assign(nodes, -1);
   for (int v = 0, next = 0; v < nodes; ++v)
     if (s.nodeFront[v]) s.setOf[v] = next++;
-  buildNodeGraph(s);
-  articulationDfs(s);
   collectAbsorbedBlocks(gamma, s);
   buildAbsorberLists(s);
   return emitSets(d, s);
 }
+
+// Sets for d; *tangent: see classifyFaces.
+DirectionSets setsForDirection(const MeshTopology& topo, const FrontFaceTest& test, const std::vector<double>& areas,
+                               const Vec3& d, double gamma, Scratch& s, bool* tangent) {
+  *tangent = classifyFaces(test, d, s);
+  labelNodes(topo, areas, s);
+  buildNodeGraph(s);
+  articulationDfs(s);
+  return setsOfNodes(d, gamma, s);
+}
+
+// Sets for -d right after setsForDirection(d) found no tangent face. Then -d's
+// front faces are exactly d's back faces, so its components (nodes), node
+// graph, projected weights |n.d| and DFS are d's: only which nodes face front
+// changes. Sampled directions come in antipodal pairs (sampleSymmetricDirections),
+// so this halves steps 0-3.
+DirectionSets setsForOpposite(const Vec3& minusD, double gamma, Scratch& s) {
+  for (uint8_t& front : s.front) front = !front;
+  for (size_t v = 0; v < s.nodeFront.size(); ++v) {
+    s.nodeFront[v] = !s.nodeFront[v];
+    const double minDot = s.minDot[v];
+    s.minDot[v] = -s.maxDot[v];
+    s.maxDot[v] = -minDot;
+  }
+  return setsOfNodes(minusD, gamma, s);
+}
+
 
 uint64_t hashFaces(const std::vector<int>& faces) {
   uint64_t h = 0x9e3779b97f4a7c15ull ^ faces.size();
@@ -412,33 +470,67 @@ std::vector<char> deduplicate(const std::vector<CandidateSet>& sets, const std::
 
 }  // namespace
 
-std::vector<CandidateSet> buildCandidateSets(const TriMesh& mesh, const MeshTopology& topo,
-                                             const std::vector<Vec3>& directions, const FaceSetOptions& options,
-                                             const Progress& progress) {
-  const int nf = mesh.numFaces();
-  const FrontFaceTest test(mesh);
-  const std::vector<double> areas = faceAreas(mesh);
-  std::vector<DirectionSets> perDirection(directions.size());
-  tbb::enumerable_thread_specific<Scratch> scratch([nf] {
-    Scratch s;
-    s.front.resize(nf);
-    s.node.resize(nf);
-    s.proj.resize(nf);
-    return s;
-  });
+struct CandidateSetBuilder::Impl {
+  Impl(const TriMesh& mesh, const MeshTopology& topo, const FaceSetOptions& options)
+      : topo(topo), options(options), test(mesh), areas(faceAreas(mesh)), scratch([nf = mesh.numFaces()] {
+          Scratch s;
+          s.front.resize(nf);
+          s.node.resize(nf);
+          s.proj.resize(nf);
+          return s;
+        }) {}
+
+  const MeshTopology& topo;
+  const FaceSetOptions options;
+  const FrontFaceTest test;
+  const std::vector<double> areas;
+  tbb::enumerable_thread_specific<Scratch> scratch;
+  std::vector<DirectionSets> perDirection;
+};
+
+CandidateSetBuilder::CandidateSetBuilder(const TriMesh& mesh, const MeshTopology& topo, const FaceSetOptions& options)
+    : impl_(std::make_unique<Impl>(mesh, topo, options)) {}
+
+CandidateSetBuilder::~CandidateSetBuilder() = default;
+
+std::vector<double> CandidateSetBuilder::add(const std::vector<Vec3>& directions, const Progress& progress) {
+  Impl& m = *impl_;
+  const size_t first = m.perDirection.size();
+  m.perDirection.resize(first + directions.size());
+  DirectionSets* out = m.perDirection.data() + first;
+  // The exact front test's bound assumes |d_i| <= 1: use the unit directions.
+  std::vector<Vec3> unit(directions.size());
+  for (size_t i = 0; i < directions.size(); ++i) unit[i] = directions[i].normalized();
+  const std::vector<int> opposite =
+      m.options.shareOpposite ? oppositeDirections(unit) : std::vector<int>(unit.size(), -1);
+  std::vector<int> jobs;  // a direction, and its opposite with it where it has one
+  for (size_t i = 0; i < unit.size(); ++i)
+    if (opposite[i] < 0 || opposite[i] > static_cast<int>(i)) jobs.push_back(static_cast<int>(i));
   std::atomic<int> done{0};
-  tbb::parallel_for(tbb::blocked_range<size_t>(0, directions.size(), 1), [&](const tbb::blocked_range<size_t>& r) {
-    Scratch& s = scratch.local();
-    for (size_t i = r.begin(); i != r.end(); ++i) {
+  tbb::parallel_for(tbb::blocked_range<size_t>(0, jobs.size(), 1), [&](const tbb::blocked_range<size_t>& r) {
+    Scratch& s = m.scratch.local();
+    for (size_t k = r.begin(); k != r.end(); ++k) {
       progress.checkCancel();
-      // The exact front test's bound assumes |d_i| <= 1: use the unit direction.
-      const Vec3 d = directions[i].normalized();
-      perDirection[i] = setsForDirection(topo, test, areas, d, options.gamma, s);
-      progress.report("candidate sets", double(++done) / directions.size());
+      const int i = jobs[k], j = opposite[i];
+      bool tangent = false;
+      out[i] = setsForDirection(m.topo, m.test, m.areas, unit[i], m.options.gamma, s, &tangent);
+      if (j >= 0) {
+        out[j] = tangent ? setsForDirection(m.topo, m.test, m.areas, unit[j], m.options.gamma, s, &tangent)
+                         : setsForOpposite(unit[j], m.options.gamma, s);
+      }
+      done += j >= 0 ? 2 : 1;
+      progress.report("candidate sets", double(done) / directions.size());
     }
   });
   progress.checkCancel();
+  std::vector<double> score(directions.size());
+  for (size_t i = 0; i < directions.size(); ++i) score[i] = out[i].largestFront;
+  return score;
+}
 
+std::vector<CandidateSet> CandidateSetBuilder::finish() {
+  std::vector<DirectionSets> perDirection = std::move(impl_->perDirection);
+  impl_->perDirection.clear();
   std::vector<CandidateSet> sets;
   std::vector<SetMeta> meta;
   for (DirectionSets& ds : perDirection) {
@@ -446,13 +538,21 @@ std::vector<CandidateSet> buildCandidateSets(const TriMesh& mesh, const MeshTopo
     meta.insert(meta.end(), ds.meta.begin(), ds.meta.end());
     ds = DirectionSets();  // release as we go: the sets are the bulk of the memory
   }
-  if (!options.deduplicate) return sets;
+  if (!impl_->options.deduplicate) return sets;
   const std::vector<char> keep = deduplicate(sets, meta);
   std::vector<CandidateSet> unique;
   unique.reserve(std::count(keep.begin(), keep.end(), 1));
   for (size_t i = 0; i < sets.size(); ++i)
     if (keep[i]) unique.push_back(std::move(sets[i]));
   return unique;
+}
+
+std::vector<CandidateSet> buildCandidateSets(const TriMesh& mesh, const MeshTopology& topo,
+                                             const std::vector<Vec3>& directions, const FaceSetOptions& options,
+                                             const Progress& progress) {
+  CandidateSetBuilder builder(mesh, topo, options);
+  builder.add(directions, progress);
+  return builder.finish();
 }
 
 }  // namespace parting

@@ -9,6 +9,7 @@
 #include "core/progress.h"
 
 #include <cstdint>
+#include <memory>
 #include <vector>
 
 namespace parting {
@@ -33,6 +34,7 @@ struct CandidateSet {
 struct FaceSetOptions {
   double gamma = 0.05;          ///< Sec 4.1: max projected area of an absorbed complement component (unit-cube units)
   bool deduplicate = true;      ///< drop sets identical to another set (keep the best-fitting direction)
+  bool shareOpposite = true;    ///< build -d's sets from d's components (same result; off only to test that)
 };
 
 /// (C1) for face f and direction d, decided exactly: true when the sign of
@@ -48,16 +50,20 @@ class FrontFaceTest {
  public:
   explicit FrontFaceTest(const TriMesh& mesh);
   /// satisfiesC1(mesh, f, d) for a direction with |d_i| <= 1.
-  bool operator()(int f, const Vec3& d) const {
+  bool operator()(int f, const Vec3& d) const { return sign(f, d) >= 0; }
+  /// The exact sign of d . ((b-a) x (c-a)): -1, 0 (tangent or degenerate) or 1.
+  int sign(int f, const Vec3& d) const {
     const double s = d.dot(areaVector_[f]);
-    if (s > bound_[f]) return true;
-    if (s < -bound_[f]) return false;
-    return satisfiesC1(*mesh_, f, d);
+    if (s > bound_[f]) return 1;
+    if (s < -bound_[f]) return -1;
+    return exactSign(f, d);
   }
   /// (b-a) x (c-a) of face f as computed in double precision.
   const Vec3& areaVector(int f) const { return areaVector_[f]; }
 
  private:
+  int exactSign(int f, const Vec3& d) const;
+
   const TriMesh* mesh_;
   std::vector<Vec3> areaVector_;
   std::vector<double> bound_;  // |computed d.A - exact d.A| is below this for every |d_i| <= 1
@@ -75,5 +81,30 @@ class FrontFaceTest {
 std::vector<CandidateSet> buildCandidateSets(const TriMesh& mesh, const MeshTopology& topo,
                                              const std::vector<Vec3>& directions, const FaceSetOptions& options = {},
                                              const Progress& progress = {});
+
+/// buildCandidateSets in steps, for a caller that picks further directions
+/// from the first ones' components (Sec 4.3's refinement scores a direction
+/// by its largest front component, which building its sets finds anyway):
+/// add() the sampled directions, refine from the scores it returns, add() the
+/// new ones, finish(). The same sets as one buildCandidateSets call on all
+/// the directions in that order.
+class CandidateSetBuilder {
+ public:
+  /// Keeps references to mesh and topo until finish().
+  CandidateSetBuilder(const TriMesh& mesh, const MeshTopology& topo, const FaceSetOptions& options = {});
+  ~CandidateSetBuilder();
+  CandidateSetBuilder(const CandidateSetBuilder&) = delete;
+  CandidateSetBuilder& operator=(const CandidateSetBuilder&) = delete;
+  /// Builds the sets of `directions`, after those of earlier calls. Returns per
+  /// direction the area of its largest edge-connected component of front faces
+  /// ((C1) decided exactly; no gamma relaxation). Throws Cancelled.
+  std::vector<double> add(const std::vector<Vec3>& directions, const Progress& progress = {});
+  /// All sets so far, deduplicated if the options say so; the builder is empty afterwards.
+  std::vector<CandidateSet> finish();
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
 
 }  // namespace parting

@@ -194,61 +194,92 @@ std::vector<int> inputTriangleParts(const PreparedMesh& mesh, const std::vector<
   return parts;
 }
 
-std::vector<Vec3> computeDirections(const PreparedMesh& mesh, const PipelineOptions& options,
-                                    const Progress& progress) {
-  progress.report("directions", 0.0);
-  std::vector<Vec3> dirs = sampleSymmetricDirections(options.directions);
-  if (options.refineDirections && options.process != Process::Print) {
-    const std::vector<double> score = largestFrontComponentArea(mesh.unit, mesh.topology, mesh.areas, mesh.normals, dirs);
-    progress.checkCancel();
-    DirectionOptions dopt;
-    dopt.count = options.directions;
-    const size_t sampled = dirs.size();
-    dirs = refineDirections(dirs, score, dopt);
-    // Keep the sampling antipodally symmetric (see sampleSymmetricDirections).
-    const size_t refined = dirs.size();
-    for (size_t i = sampled; i < refined; ++i) dirs.push_back(-dirs[i]);
-  }
-  if (options.process == Process::Print) {  // Sec 8.5: also stand on every large flat region
-    const std::vector<Vec3> standing = standingDirections(mesh.normals, mesh.areas);
-    dirs.insert(dirs.end(), standing.begin(), standing.end());
-  }
-  progress.report("directions", 1.0);
-  return dirs;
+namespace {
+
+// The share [offset, offset + share) of a stage's progress.
+Progress progressShare(const Progress& progress, double offset, double share) {
+  Progress part = progress;
+  if (progress.onReport)
+    part.onReport = [&progress, offset, share](const std::string& stage, double fraction) {
+      progress.report(stage, offset + share * fraction);
+    };
+  return part;
 }
 
-std::vector<CandidateSet> computeCandidateSets(const PreparedMesh& mesh, const std::vector<Vec3>& directions,
-                                               const PipelineOptions& options, const Progress& progress,
-                                               StageTimes* times) {
-  std::vector<CandidateSet> sets;
-  const bool print = options.process == Process::Print;
+Candidates printFrontSets(const PreparedMesh& mesh, const PipelineOptions& options, const Progress& progress,
+                          StageTimes* times) {
+  Candidates c;
+  {
+    const StageTimer timer(times, "directions");
+    c.directions = sampleSymmetricDirections(options.directions);
+    // Sec 8.5: also stand on every large flat region.
+    const std::vector<Vec3> standing = standingDirections(mesh.normals, mesh.areas);
+    c.directions.insert(c.directions.end(), standing.begin(), standing.end());
+  }
+  const StageTimer timer(times, "candidate sets");
+  // Sec 8.5, Eq. 17. The plate tolerance in model units, scaled into the unit cube.
+  const auto box = boundingBox(mesh.loaded.mesh);
+  const PrintSettings ps = resolvePrintOptions(options.print, (box[1] - box[0]).maxCoeff());
+  c.sets = printCandidateSets(mesh.unit, mesh.normals, mesh.areas, c.directions, ps.overhangAngle,
+                              ps.baseTolerance * mesh.toUnit.scale, progress);
+  return c;
+}
+
+}  // namespace
+
+Candidates computeFrontSets(const PreparedMesh& mesh, const PipelineOptions& options, const Progress& progress,
+                            StageTimes* times) {
+  if (options.process == Process::Print) return printFrontSets(mesh, options, progress, times);
+  Candidates c;
+  {
+    const StageTimer timer(times, "directions");
+    c.directions = sampleSymmetricDirections(options.directions);
+  }
+  FaceSetOptions fopt;
+  fopt.gamma = options.gamma;
+  CandidateSetBuilder builder(mesh.unit, mesh.topology, fopt);
+  std::vector<double> score;
   {
     const StageTimer timer(times, "candidate sets");
-    if (print) {
-      // Sec 8.5, Eq. 17. The plate tolerance in model units, scaled into the unit cube.
-      const auto box = boundingBox(mesh.loaded.mesh);
-      const PrintSettings ps = resolvePrintOptions(options.print, (box[1] - box[0]).maxCoeff());
-      sets = printCandidateSets(mesh.unit, mesh.normals, mesh.areas, directions, ps.overhangAngle,
-                                ps.baseTolerance * mesh.toUnit.scale, progress);
-    } else {
-      FaceSetOptions fopt;
-      fopt.gamma = options.gamma;
-      sets = buildCandidateSets(mesh.unit, mesh.topology, directions, fopt, progress);
-    }
+    score = builder.add(c.directions, progressShare(progress, 0.0, options.refineDirections ? 0.85 : 1.0));
   }
+  if (options.refineDirections) {
+    std::vector<Vec3> added;
+    {
+      // Sec 4.3, scored by the largest front component each sampled direction's sets found.
+      const StageTimer timer(times, "directions");
+      DirectionOptions dopt;
+      dopt.count = options.directions;
+      const std::vector<Vec3> refined = refineDirections(c.directions, score, dopt);
+      added.assign(refined.begin() + c.directions.size(), refined.end());
+      // Keep the sampling antipodally symmetric (see sampleSymmetricDirections).
+      for (size_t i = 0, n = added.size(); i < n; ++i) added.push_back(-added[i]);
+    }
+    const StageTimer timer(times, "candidate sets");
+    builder.add(added, progressShare(progress, 0.85, 0.15));
+    c.directions.insert(c.directions.end(), added.begin(), added.end());
+  }
+  const StageTimer timer(times, "candidate sets");
+  c.sets = builder.finish();
+  return c;
+}
+
+Candidates computeCandidates(const PreparedMesh& mesh, const PipelineOptions& options, const Progress& progress,
+                             StageTimes* times) {
+  Candidates c = computeFrontSets(mesh, options, progress, times);
   if (options.buildVolume) {
     const StageTimer timer(times, "build volume");
     progress.report("build volume", 0.0);
     BuildVolumeOptions bopt;
     bopt.size = *options.buildVolume * mesh.toUnit.scale;  // model units -> unit cube
-    sets = trimToBuildVolume(mesh.unit, mesh.topology, std::move(sets), bopt);
+    c.sets = trimToBuildVolume(mesh.unit, mesh.topology, std::move(c.sets), bopt);
     progress.report("build volume", 1.0);
   }
-  if (!print) {
+  if (options.process != Process::Print) {
     const StageTimer timer(times, "occlusion");
-    markOccludedFaces(mesh.unit, mesh.topology, sets, OcclusionOptions{}, progress);
+    markOccludedFaces(mesh.unit, mesh.topology, c.sets, OcclusionOptions{}, progress);
   }
-  return sets;
+  return c;
 }
 
 SegmentationProblem makeProblem(const PreparedMesh& mesh, const std::vector<CandidateSet>& sets,
@@ -632,10 +663,10 @@ PipelineResult runPipeline(const PreparedMesh& mesh, const UserConstraints& cons
   PipelineResult r;
   r.options = options;
   {
-    const StageTimer timer(&r.times, "directions");
-    r.directions = computeDirections(mesh, options, progress);
+    Candidates c = computeCandidates(mesh, options, progress, &r.times);
+    r.directions = std::move(c.directions);
+    r.sets = std::move(c.sets);
   }
-  r.sets = computeCandidateSets(mesh, r.directions, options, progress, &r.times);
   // Sec 5.3: check the user's constraints against the sets before searching,
   // so an impossible painted region is named as such, not as leftover hard terms.
   if (!constraints.empty()) {

@@ -93,19 +93,29 @@ struct StageTimes {
   void add(const std::string& name, double seconds) { stages.emplace_back(name, seconds); }
 };
 
-/// Sec 4 + 4.3: uniform directions plus adaptive refinement. For --process
-/// print, the uniform ones plus standingDirections (the refinement scores (C1)
-/// components, which print has not).
-std::vector<Vec3> computeDirections(const PreparedMesh& mesh, const PipelineOptions& options,
-                                    const Progress& progress = {});
+/// The directions and their labels.
+struct Candidates {
+  std::vector<Vec3> directions;    ///< sampled (antipodally symmetric), then refined (Sec 4.3); for print, standing ones
+  std::vector<CandidateSet> sets;  ///< one per direction and front component, deduplicated (the labels)
+};
 
-/// Sec 4, 4.1, 4.2, 5: candidate sets with gamma relaxation, build-volume
-/// trimming and occlusion marking. The labels of the segmentation. For
-/// --process print, Eq. 17's sets instead (printCandidateSets), trimmed to
-/// the build volume, without occlusion ((C2) does not apply).
-std::vector<CandidateSet> computeCandidateSets(const PreparedMesh& mesh, const std::vector<Vec3>& directions,
-                                               const PipelineOptions& options, const Progress& progress = {},
-                                               StageTimes* times = nullptr);
+/// Sec 4, 4.1, 4.3: uniform directions, their candidate sets with gamma
+/// relaxation, then the adaptive refinement around the directions whose
+/// largest front component is a local maximum, and the refined directions'
+/// sets; before build-volume trimming and occlusion. The sets of a sampled
+/// direction contain that component, so the refinement's score costs nothing.
+/// For --process print: the uniform directions plus standingDirections and
+/// Eq. 17's sets (printCandidateSets), no refinement (it scores (C1)
+/// components, which print has not). Stage times "candidate sets" and
+/// "directions" (the refinement).
+Candidates computeFrontSets(const PreparedMesh& mesh, const PipelineOptions& options, const Progress& progress = {},
+                            StageTimes* times = nullptr);
+
+/// computeFrontSets, then (Sec 4.2) build-volume trimming and (Sec 5)
+/// occlusion marking, except for print ((C2) does not apply): the labels of
+/// the segmentation.
+Candidates computeCandidates(const PreparedMesh& mesh, const PipelineOptions& options, const Progress& progress = {},
+                             StageTimes* times = nullptr);
 
 /// The labeling problem for the given sets and constraints.
 SegmentationProblem makeProblem(const PreparedMesh& mesh, const std::vector<CandidateSet>& sets,

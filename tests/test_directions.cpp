@@ -126,6 +126,21 @@ TEST(LargestFrontComponentArea, HemisphereAndSphere) {
   }
 }
 
+// Antipodal pairs share one union-find pass: each score equals the one
+// computed for its direction alone, also on a box whose faces are exactly
+// tangent to the axis directions (those pairs are computed one by one).
+TEST(LargestFrontComponentArea, OppositePairsScoreAsEachAlone) {
+  const std::vector<Vec3> dirs = sampleSymmetricDirections(40);
+  for (const TriMesh& m : {test::makeSphere(12, 24), test::makeBox(1.0, 0.6, 0.3, 2)}) {
+    const MeshTopology topo = buildTopology(m);
+    const auto areas = faceAreas(m);
+    const auto normals = faceNormals(m);
+    const auto all = largestFrontComponentArea(m, topo, areas, normals, dirs);
+    for (size_t i = 0; i < dirs.size(); ++i)
+      EXPECT_EQ(all[i], largestFrontComponentArea(m, topo, areas, normals, {dirs[i]})[0]) << "direction " << i;
+  }
+}
+
 TEST(LargestFrontComponentArea, RealMeshIndependentOfThreads) {
   const auto path = test::sharedMesh("bimba.ply");
   if (!path) GTEST_SKIP() << "bimba.ply not found";

@@ -307,7 +307,7 @@ TEST(Worker, RaisingLambdaRemovesLabelsLikeTheCommandLine) {
   EXPECT_LT(dearParts, cheapParts);
   EXPECT_GT(removalMessages, 0) << "the expansions alone merged every part: the test shows nothing";
   // The same problem, solved on from the worker's labeling: no label goes.
-  const std::vector<CandidateSet> sets = computeCandidateSets(*mesh, computeDirections(*mesh, o), o);
+  const std::vector<CandidateSet> sets = computeCandidates(*mesh, o).sets;
   UserConstraints none;
   none.resize(mesh->unit.numFaces());
   AlphaExpansionSolver solver(makeProblem(*mesh, sets, none, o));

@@ -13,6 +13,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <random>
 
 namespace parting {
@@ -256,6 +257,76 @@ TEST(CandidateSets, MatchesNaiveReferenceOnNoisyMeshes) {
       expectSameSets(buildCandidateSets(m, topo, dirs, opt), naiveSets(m, topo, dirs, gamma));
     }
   }
+}
+
+// d and -d share their components (setsForOpposite): the same sets as the
+// naive reference, on antipodal pairs and on the axis directions, where a box
+// has faces exactly tangent (those pairs are built one by one).
+TEST(CandidateSets, OppositeDirectionsMatchTheNaiveReference) {
+  const std::vector<Vec3> dirs = sampleSymmetricDirections(24);  // 12 pairs and the six axes
+  const std::vector<int> opposite = oppositeDirections(dirs);
+  ASSERT_EQ(std::count(opposite.begin(), opposite.end(), -1), 0);
+  const TriMesh box = test::makeBox(1.0, 0.7, 0.4, 3);
+  const TriMesh noisy = noisySphere(14, 28, 0.08, 3);
+  for (const TriMesh* m : {&noisy, &box}) {
+    const MeshTopology topo = buildTopology(*m);
+    for (double gamma : {0.0, 0.02, 0.3}) {
+      FaceSetOptions opt;
+      opt.gamma = gamma;
+      opt.deduplicate = false;
+      SCOPED_TRACE((m == &box ? "box" : "noisy sphere") + std::string(" gamma ") + std::to_string(gamma));
+      expectSameSets(buildCandidateSets(*m, topo, dirs, opt), naiveSets(*m, topo, dirs, gamma));
+    }
+  }
+}
+
+// With deduplication the kept direction depends on each set's smallest d.n,
+// which -d takes from d's largest: sharing must not change which is kept.
+TEST(CandidateSets, SharingOppositeWorkKeepsTheSameSetsOnARealMesh) {
+  const auto path = test::sharedMesh("bimba.ply");
+  if (!path) GTEST_SKIP() << "bimba.ply not found";
+  const TriMesh raw = loadMesh(*path).mesh;
+  const TriMesh mesh = transformed(raw, unitCubeTransform(raw));
+  const MeshTopology topo = buildTopology(mesh);
+  const std::vector<Vec3> dirs = sampleSymmetricDirections(200);
+  FaceSetOptions shared, alone;
+  alone.shareOpposite = false;
+  const auto a = buildCandidateSets(mesh, topo, dirs, shared), b = buildCandidateSets(mesh, topo, dirs, alone);
+  EXPECT_GT(a.size(), 100u);
+  expectSameSets(a, b);
+}
+
+// The builder scores each direction as the refinement's own score function
+// does, bit for bit (a symmetric mesh's near-ties decide the refined
+// directions), and two add() calls give the sets of one call on all.
+TEST(CandidateSetBuilder, ScoresAndSetsMatchTheOneCallPath) {
+  const std::vector<Vec3> first = sampleSymmetricDirections(60), second = sampleDirections(9);
+  std::vector<Vec3> all = first;
+  all.insert(all.end(), second.begin(), second.end());
+  for (const TriMesh& m : {test::makeSphere(16, 32), noisySphere(14, 28, 0.08, 4)}) {
+    const MeshTopology topo = buildTopology(m);
+    CandidateSetBuilder builder(m, topo);
+    const std::vector<double> score = builder.add(first);
+    EXPECT_EQ(score, largestFrontComponentArea(m, topo, faceAreas(m), faceNormals(m), first));
+    EXPECT_EQ(builder.add(second).size(), second.size());
+    expectSameSets(builder.finish(), buildCandidateSets(m, topo, all));
+    EXPECT_TRUE(builder.finish().empty());
+  }
+}
+
+TEST(OppositeDirections, PairsEachDirectionOnceAndSkipsNonFinite) {
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const std::vector<Vec3> dirs = {Vec3(0, 0, 1), Vec3(0.6, 0, 0.8), Vec3(0, 0, -1), Vec3(0, 0, -1),
+                                  Vec3(-0.6, -0.0, -0.8), Vec3(nan, 0, 0), Vec3(1, 0, 0)};
+  const std::vector<int> opposite = oppositeDirections(dirs);
+  ASSERT_EQ(opposite.size(), dirs.size());
+  EXPECT_EQ(opposite[0] == 2 || opposite[0] == 3, true);
+  EXPECT_EQ(opposite[opposite[0]], 0);
+  EXPECT_EQ(opposite[2] + opposite[3], 0 - 1);  // the duplicate of -z stays alone
+  EXPECT_EQ(opposite[1], 4);                     // -0.0 equals 0.0
+  EXPECT_EQ(opposite[4], 1);
+  EXPECT_EQ(opposite[5], -1);
+  EXPECT_EQ(opposite[6], -1);
 }
 
 TEST(CandidateSets, DeduplicationKeepsTheBestFittingDirection) {
