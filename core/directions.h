@@ -38,8 +38,12 @@ std::vector<Vec3> refineDirections(const std::vector<Vec3>& dirs, const std::vec
 /// largest edge-connected component of front faces (d.n >= 0 on the given
 /// unit normals; near-tangent faces may differ from the exact test of
 /// buildCandidateSets, which does not matter for a score). No gamma
-/// relaxation: one cheap O(#F) pass per direction, parallel over directions.
-/// `areas` and `normals` are the mesh's per-face values (unit-cube frame).
+/// relaxation: one cheap O(#F) pass per direction (one per antipodal pair),
+/// parallel over directions. `areas` and `normals` are the mesh's per-face
+/// values (unit-cube frame). The pipeline takes the same score, bit for bit
+/// where no face is near-tangent, from building the sets
+/// (CandidateSetBuilder::add); this stand-alone pass is for callers without
+/// sets, and the reference the builder is tested against.
 std::vector<double> largestFrontComponentArea(const TriMesh& mesh, const MeshTopology& topo,
                                               const std::vector<double>& areas, const std::vector<Vec3>& normals,
                                               const std::vector<Vec3>& dirs, const Progress& progress = {});
