@@ -83,7 +83,7 @@ double timeOnce(const std::function<void()>& body) {
 }
 
 void printTable(const std::vector<Row>& rows) {
-  std::printf("\n%-26s %10s %10s %10s %12s %8s  %s\n", "stage", "wall s", "cpu s", "peak MiB", "reference s",
+  std::printf("\n%-34s %10s %10s %10s %12s %8s  %s\n", "stage", "wall s", "cpu s", "peak MiB", "reference s",
               "ref/ours", "work / agreement");
   for (const Row& r : rows) {
     char ref[32] = "-", ratio[32] = "-";
@@ -91,7 +91,7 @@ void printTable(const std::vector<Row>& rows) {
       std::snprintf(ref, sizeof ref, "%.3f", r.reference);
       std::snprintf(ratio, sizeof ratio, "%.1fx", r.reference / std::max(1e-9, r.wall));
     }
-    std::printf("%-26s %10.3f %10.3f %10.0f %12s %8s  %s%s%s\n", r.stage.c_str(), r.wall, r.cpu, r.peak, ref, ratio,
+    std::printf("%-34s %10.3f %10.3f %10.0f %12s %8s  %s%s%s\n", r.stage.c_str(), r.wall, r.cpu, r.peak, ref, ratio,
                 r.work.c_str(), r.agreement.empty() ? "" : "; ", r.agreement.c_str());
   }
 }
@@ -189,7 +189,7 @@ int runBench(const BenchArgs& args) {
     // sampled direction by the sets built for it (computeFrontSets).
     std::vector<CandidateSet> sets;
     size_t directions = 0;
-    rows.push_back(measure("directions + refinement + sets + gamma", args.repeats, [&] {
+    rows.push_back(measure("directions, refinement, sets", args.repeats, [&] {
       Candidates c = computeFrontSets(mesh, o);
       directions = c.directions.size();
       sets = std::move(c.sets);
