@@ -119,7 +119,7 @@ double largestComponentArea(const MeshTopology& topo, const std::vector<double>&
   for (int f = 0; f < nf; ++f) {
     const double dn = d.dot(normals[f]);
     s.front[f] = dn >= 0.0;
-    tangent |= dn == 0.0;
+    tangent |= !(dn > 0.0 || dn < 0.0);  // 0, or NaN (in neither side for -d): score -d alone
   }
   for (int f = 0; f < nf; ++f) {
     s.parent[f] = f;
@@ -194,12 +194,14 @@ std::vector<int> oppositeDirections(const std::vector<Vec3>& unit) {
   std::vector<int> order;
   for (int i = 0; i < n; ++i)
     if (unit[i].allFinite()) order.push_back(i);
-  std::sort(order.begin(), order.end(), [&](int a, int b) { return less(unit[a], unit[b]) || (!less(unit[b], unit[a]) && a < b); });
+  // Equal directions stay in index order, so the pairs do not depend on the sort.
+  std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return less(unit[a], unit[b]); });
   std::vector<int> opposite(n, -1);
   for (int i : order) {
     if (opposite[i] >= 0) continue;
     const Vec3 target = -unit[i];
-    auto it = std::lower_bound(order.begin(), order.end(), target, [&](int a, const Vec3& t) { return less(unit[a], t); });
+    auto it = std::lower_bound(order.begin(), order.end(), target,
+                               [&](int a, const Vec3& t) { return less(unit[a], t); });
     for (; it != order.end() && !less(target, unit[*it]); ++it)
       if (*it != i && opposite[*it] < 0) {
         opposite[i] = *it;

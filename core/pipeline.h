@@ -95,7 +95,7 @@ struct StageTimes {
 
 /// The directions and their labels.
 struct Candidates {
-  std::vector<Vec3> directions;    ///< sampled (antipodally symmetric), then refined (Sec 4.3); for print, standing ones
+  std::vector<Vec3> directions;    ///< sampled (antipodally symmetric), then refined (Sec 4.3); print adds standing ones
   std::vector<CandidateSet> sets;  ///< one per direction and front component, deduplicated (the labels)
 };
 
