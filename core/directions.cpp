@@ -176,8 +176,8 @@ std::vector<double> largestFrontComponentArea(const TriMesh& mesh, const MeshTop
       double back = 0.0;
       score[i] = largestComponentArea(topo, areas, normals, dirs[i], s, &back);
       if (j >= 0) score[j] = std::isnan(back) ? largestComponentArea(topo, areas, normals, dirs[j], s, &back) : back;
-      done += j >= 0 ? 2 : 1;
-      progress.report("direction scores", double(done) / dirs.size());
+      const int finished = done += j >= 0 ? 2 : 1;
+      progress.report("direction scores", double(finished) / dirs.size());
     }
   });
   return score;

@@ -518,8 +518,8 @@ std::vector<double> CandidateSetBuilder::add(const std::vector<Vec3>& directions
         out[j] = tangent ? setsForDirection(m.topo, m.test, m.areas, unit[j], m.options.gamma, s, &tangent)
                          : setsForOpposite(unit[j], m.options.gamma, s);
       }
-      done += j >= 0 ? 2 : 1;
-      progress.report("candidate sets", double(done) / directions.size());
+      const int finished = done += j >= 0 ? 2 : 1;
+      progress.report("candidate sets", double(finished) / directions.size());
     }
   });
   progress.checkCancel();

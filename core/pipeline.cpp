@@ -258,6 +258,7 @@ Candidates computeFrontSets(const PreparedMesh& mesh, const PipelineOptions& opt
     const StageTimer timer(times, "candidate sets");
     builder.add(added, progressShare(progress, 0.85, 0.15));
     c.directions.insert(c.directions.end(), added.begin(), added.end());
+    progress.report("candidate sets", 1.0);  // also when the refinement added nothing
   }
   const StageTimer timer(times, "candidate sets");
   c.sets = builder.finish();

@@ -296,6 +296,23 @@ TEST(CandidateSets, SharingOppositeWorkKeepsTheSameSetsOnARealMesh) {
   expectSameSets(a, b);
 }
 
+// The same on a known case: a slightly tilted direction sees the same cap of a
+// sphere as the axis, and so does its opposite; the axis fits both caps best.
+TEST(CandidateSets, SharingOppositeWorkKeepsTheBestFittingOppositeDirection) {
+  const TriMesh sphere = test::makeSphere(8, 32, 0.5);
+  const MeshTopology topo = buildTopology(sphere);
+  const Vec3 tilted = Vec3(1e-3, 0, 1).normalized();
+  const std::vector<Vec3> dirs = {tilted, Vec3::UnitZ(), -tilted, -Vec3::UnitZ()};
+  ASSERT_EQ(oppositeDirections(dirs), (std::vector<int>{2, 3, 0, 1}));
+  FaceSetOptions alone;
+  alone.shareOpposite = false;
+  const auto sets = buildCandidateSets(sphere, topo, dirs);
+  ASSERT_EQ(sets.size(), 2u);
+  EXPECT_EQ(sets[0].direction, Vec3::UnitZ());
+  EXPECT_EQ(sets[1].direction, -Vec3::UnitZ());
+  expectSameSets(sets, buildCandidateSets(sphere, topo, dirs, alone));
+}
+
 // The builder scores each direction as the refinement's own score function
 // does, bit for bit (a symmetric mesh's near-ties decide the refined
 // directions), and two add() calls give the sets of one call on all.
@@ -320,10 +337,10 @@ TEST(OppositeDirections, PairsEachDirectionOnceAndSkipsNonFinite) {
                                   Vec3(-0.6, -0.0, -0.8), Vec3(nan, 0, 0), Vec3(1, 0, 0)};
   const std::vector<int> opposite = oppositeDirections(dirs);
   ASSERT_EQ(opposite.size(), dirs.size());
-  EXPECT_EQ(opposite[0] == 2 || opposite[0] == 3, true);
+  EXPECT_EQ(opposite[0] == 2 || opposite[0] == 3, true);  // -(0, 0, 1) has -0.0 where (0, 0, -1) has 0.0
   EXPECT_EQ(opposite[opposite[0]], 0);
   EXPECT_EQ(opposite[2] + opposite[3], 0 - 1);  // the duplicate of -z stays alone
-  EXPECT_EQ(opposite[1], 4);                     // -0.0 equals 0.0
+  EXPECT_EQ(opposite[1], 4);
   EXPECT_EQ(opposite[4], 1);
   EXPECT_EQ(opposite[5], -1);
   EXPECT_EQ(opposite[6], -1);
