@@ -164,9 +164,7 @@ std::vector<double> largestFrontComponentArea(const TriMesh& mesh, const MeshTop
   });
   // Antipodal pairs (sampleSymmetricDirections) share one pass.
   const std::vector<int> opposite = oppositeDirections(dirs);
-  std::vector<int> jobs;
-  for (size_t i = 0; i < dirs.size(); ++i)
-    if (opposite[i] < 0 || opposite[i] > static_cast<int>(i)) jobs.push_back(static_cast<int>(i));
+  const std::vector<int> jobs = firstOfEachPair(opposite);
   std::atomic<int> done{0};
   tbb::parallel_for(tbb::blocked_range<size_t>(0, jobs.size(), 1), [&](const tbb::blocked_range<size_t>& r) {
     ComponentScratch& s = scratch.local();
@@ -181,6 +179,13 @@ std::vector<double> largestFrontComponentArea(const TriMesh& mesh, const MeshTop
     }
   });
   return score;
+}
+
+std::vector<int> firstOfEachPair(const std::vector<int>& opposite) {
+  std::vector<int> first;
+  for (int i = 0; i < static_cast<int>(opposite.size()); ++i)
+    if (opposite[i] < 0 || opposite[i] > i) first.push_back(i);
+  return first;
 }
 
 // Sorting, not a quadratic search: --directions may be large.

@@ -54,6 +54,11 @@ std::vector<double> largestFrontComponentArea(const TriMesh& mesh, const MeshTop
 /// faces of d, so per-direction passes can share their work.
 std::vector<int> oppositeDirections(const std::vector<Vec3>& dirs);
 
+/// The work items of a per-direction pass that does each pair of
+/// `opposite` (oppositeDirections) at once: every unpaired direction and the
+/// first of each pair, ascending.
+std::vector<int> firstOfEachPair(const std::vector<int>& opposite);
+
 /// Antipodally symmetric near-uniform directions: a spherical Fibonacci lattice
 /// on the upper hemisphere, its mirror image -d, and the six axis directions
 /// (count + 6 in all, count rounded up to even). Mold pieces are pulled in

@@ -503,9 +503,7 @@ std::vector<double> CandidateSetBuilder::add(const std::vector<Vec3>& directions
   for (size_t i = 0; i < directions.size(); ++i) unit[i] = directions[i].normalized();
   const std::vector<int> opposite =
       m.options.shareOpposite ? oppositeDirections(unit) : std::vector<int>(unit.size(), -1);
-  std::vector<int> jobs;  // a direction, and its opposite with it where it has one
-  for (size_t i = 0; i < unit.size(); ++i)
-    if (opposite[i] < 0 || opposite[i] > static_cast<int>(i)) jobs.push_back(static_cast<int>(i));
+  const std::vector<int> jobs = firstOfEachPair(opposite);  // a direction, and its opposite with it
   std::atomic<int> done{0};
   tbb::parallel_for(tbb::blocked_range<size_t>(0, jobs.size(), 1), [&](const tbb::blocked_range<size_t>& r) {
     Scratch& s = m.scratch.local();

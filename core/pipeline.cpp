@@ -206,12 +206,11 @@ Progress progressShare(const Progress& progress, double offset, double share) {
   return part;
 }
 
+// `c` holds the sampled directions.
 Candidates printFrontSets(const PreparedMesh& mesh, const PipelineOptions& options, const Progress& progress,
-                          StageTimes* times) {
-  Candidates c;
+                          StageTimes* times, Candidates c) {
   {
     const StageTimer timer(times, "directions");
-    c.directions = sampleSymmetricDirections(options.directions);
     // Sec 8.5: also stand on every large flat region.
     const std::vector<Vec3> standing = standingDirections(mesh.normals, mesh.areas);
     c.directions.insert(c.directions.end(), standing.begin(), standing.end());
@@ -229,12 +228,12 @@ Candidates printFrontSets(const PreparedMesh& mesh, const PipelineOptions& optio
 
 Candidates computeFrontSets(const PreparedMesh& mesh, const PipelineOptions& options, const Progress& progress,
                             StageTimes* times) {
-  if (options.process == Process::Print) return printFrontSets(mesh, options, progress, times);
   Candidates c;
   {
     const StageTimer timer(times, "directions");
     c.directions = sampleSymmetricDirections(options.directions);
   }
+  if (options.process == Process::Print) return printFrontSets(mesh, options, progress, times, std::move(c));
   FaceSetOptions fopt;
   fopt.gamma = options.gamma;
   CandidateSetBuilder builder(mesh.unit, mesh.topology, fopt);

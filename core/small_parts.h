@@ -16,7 +16,6 @@
 #include "core/parts.h"
 
 #include <cstdint>
-#include <utility>
 #include <vector>
 
 namespace parting {
